@@ -32,9 +32,10 @@ if(TARGET slump-fem)
   set_tests_properties(study.fem_small PROPERTIES LABELS validation PROCESSORS 2)
 endif()
 
-# A small version of each continuum study (2 runs each, finest level <= 4,
-# 2 jobs), through the driver; each check_fem_*_small.py asserts the study's
-# physical numbers against tolerances justified in its docstring:
+# A small version of each continuum study (2 runs each, 6 for the friction
+# one; finest level <= 4; 2 jobs), through the driver; each
+# check_fem_*_small.py asserts the study's physical numbers against
+# tolerances justified in its docstring (the map's is study.fem_small):
 #   fem_threshold_small    Fig. 6 vertical line: one bisection round brackets
 #                          the 2-D invariant wedge's H_c, above Eq. 3's
 #   fem_eta_max_small      Fig. 3: eta_max = 10 creeps further than 1000,
@@ -42,9 +43,13 @@ endif()
 #   fem_rupture_angle_small Fig. 5: dry rupture angle rises with mu_s, in a
 #                          band below Eq. 5
 #   fem_mesh_small         mesh study at levels 3, 4 against the mesh table
+#   fem_threshold_friction_small  horizontal line for mu_s = 0.3, 0.38, 0.5
+#                          (one round, 6 runs): the invariant wedge's
+#                          threshold bracketed, Eq. 3's above a standing
+#                          column for mu_s = 0.38, 0.5
 if(TARGET slump-fem)
   foreach(study fem_threshold_small fem_eta_max_small fem_rupture_angle_small
-                fem_mesh_small)
+                fem_mesh_small fem_threshold_friction_small)
     string(REPLACE "fem_" "study.fem_" test_name ${study})
     add_test(NAME ${test_name}
       COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_${study}.py
