@@ -59,20 +59,18 @@ namespace slump::dem
     segments.clear();
   }
 
-  void ContactSet::copy_body_constants(const std::vector<BodySlot> &bodies)
+  void ContactSet::copy_body_constants(const std::vector<BodyLever> &levers)
   {
     const std::size_t n = size();
-    for (auto *v : {&mi, &mj, &li, &lj, &si, &sj})
+    for (auto *v : {&li, &lj, &si, &sj})
       v->resize(n);
     for (std::size_t k = 0; k < n; ++k)
     {
-      const BodySlot &a = bodies[ij[2 * k]], &b = bodies[ij[2 * k + 1]];
-      mi[k] = a.inv_mass;
-      mj[k] = b.inv_mass;
-      li[k] = a.lever;
-      lj[k] = b.lever;
-      si[k] = a.spin;
-      sj[k] = b.spin;
+      const std::uint32_t i = ij[2 * k], j = ij[2 * k + 1];
+      li[k] = levers[i].lever;
+      lj[k] = levers[j].lever;
+      si[k] = levers[i].spin;
+      sj[k] = levers[j].spin;
     }
   }
 
@@ -174,6 +172,10 @@ namespace slump::dem
       const double *__restrict sh        = c.shifted.data();
       const double *__restrict coh       = c.cohesion.data();
       const double *__restrict mu        = c.mu.data();
+      const double *__restrict li        = c.li.data();
+      const double *__restrict lj        = c.lj.data();
+      const double *__restrict si        = c.si.data();
+      const double *__restrict sj        = c.sj.data();
       double *__restrict rn              = c.r_n.data();
       double *__restrict rt              = c.r_t.data();
       const double cone                  = c.shifted_cone ? 1. : 0.;
@@ -183,8 +185,7 @@ namespace slump::dem
         BodySlot    &B   = body[ij[2 * k + 1]];
         const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
         const double un = dvx * nx[k] + dvy * ny[k];
-        const double ut
-          = dvx * ny[k] - dvy * nx[k] + A.w * A.lever + B.w * B.lever;
+        const double ut = dvx * ny[k] - dvy * nx[k] + A.w * li[k] + B.w * lj[k];
         const double rn0 = rn[k], rt0 = rt[k];
         double       rn1 = positive_part(rn0 - un * iwn[k] + sh[k]) - coh[k];
         const double s   = mu[k] * positive_part(rn1 + cone * coh[k]);
@@ -203,8 +204,8 @@ namespace slump::dem
         B.vy += B.inv_mass * py;
         A.vx -= A.inv_mass * px;
         A.vy -= A.inv_mass * py;
-        A.w += A.spin * dt;
-        B.w += B.spin * dt;
+        A.w += si[k] * dt;
+        B.w += sj[k] * dt;
         if (check)
         {
           // dV = W (r - r'), rbar = (r + r') / 2.
@@ -385,8 +386,8 @@ namespace slump::dem
       B.vy += B.inv_mass * py;
       A.vx -= A.inv_mass * px;
       A.vy -= A.inv_mass * py;
-      A.w += A.spin * dt;
-      B.w += B.spin * dt;
+      A.w += c.si[k] * dt;
+      B.w += c.sj[k] * dt;
     }
   }
 

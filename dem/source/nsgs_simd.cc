@@ -76,10 +76,10 @@ namespace slump::dem
       c.r_t[k]        = rt1;
       const double px = dn * c.nx[k] + dt * c.ny[k];
       const double py = dn * c.ny[k] - dt * c.nx[k];
-      B.vx += c.mj[k] * px;
-      B.vy += c.mj[k] * py;
-      A.vx -= c.mi[k] * px;
-      A.vy -= c.mi[k] * py;
+      B.vx += B.inv_mass * px;
+      B.vy += B.inv_mass * py;
+      A.vx -= A.inv_mass * px;
+      A.vy -= A.inv_mass * py;
       A.w += c.si[k] * dt;
       B.w += c.sj[k] * dt;
       if (check)
@@ -101,53 +101,80 @@ namespace slump::dem
 
   namespace
   {
-    // Write the eight (vx, vy) pairs of `vx`, `vy` to the slots at
-    // base + idx6[l] with 128-bit stores: cheaper than two scatters.
-    inline void store_velocity_pairs(double       *base,
-                                     const __m256i idx6,
-                                     const __m512d vx,
-                                     const __m512d vy)
+    // The bodies of eight contacts (slots at[0], at[2], ..., at[14]: the i
+    // or the j entries of ij) as four vectors (vx, vy, w, inv_mass) of one
+    // lane per contact: one aligned 256-bit load per body and a transpose
+    // in registers (no gathers).
+    // Element l of the 8x4 block [r_l] goes through
+    //   t_a = [r_a | r_a+4], u0 = unpacklo(t0, t1), u2 = unpacklo(t2, t3)
+    // (vx and w), u1, u3 = unpackhi (vy and inv_mass), then one two-source
+    // permutation per field puts body l in lane l.
+    inline void load_bodies(const BodySlot      *body,
+                            const std::uint32_t *at,
+                            __m512d             &vx,
+                            __m512d             &vy,
+                            __m512d             &w,
+                            __m512d             &inv_mass)
     {
-      alignas(32) std::int32_t at[8];
-      _mm256_store_si256(reinterpret_cast<__m256i *>(at), idx6);
-      // lo: (vx0 vy0)(vx2 vy2)(vx4 vy4)(vx6 vy6), hi: the odd lanes.
-      const __m512 lo = _mm512_castpd_ps(_mm512_unpacklo_pd(vx, vy));
-      const __m512 hi = _mm512_castpd_ps(_mm512_unpackhi_pd(vx, vy));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[0]),
-                    _mm512_castps512_ps128(lo));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[1]),
-                    _mm512_castps512_ps128(hi));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[2]),
-                    _mm512_extractf32x4_ps(lo, 1));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[3]),
-                    _mm512_extractf32x4_ps(hi, 1));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[4]),
-                    _mm512_extractf32x4_ps(lo, 2));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[5]),
-                    _mm512_extractf32x4_ps(hi, 2));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[6]),
-                    _mm512_extractf32x4_ps(lo, 3));
-      _mm_storeu_ps(reinterpret_cast<float *>(base + at[7]),
-                    _mm512_extractf32x4_ps(hi, 3));
+      const __m512d t0     = _mm512_insertf64x4(_mm512_castpd256_pd512(
+                                              _mm256_load_pd(&body[at[0]].vx)),
+                                            _mm256_load_pd(&body[at[8]].vx),
+                                            1);
+      const __m512d t1     = _mm512_insertf64x4(_mm512_castpd256_pd512(
+                                              _mm256_load_pd(&body[at[2]].vx)),
+                                            _mm256_load_pd(&body[at[10]].vx),
+                                            1);
+      const __m512d t2     = _mm512_insertf64x4(_mm512_castpd256_pd512(
+                                              _mm256_load_pd(&body[at[4]].vx)),
+                                            _mm256_load_pd(&body[at[12]].vx),
+                                            1);
+      const __m512d t3     = _mm512_insertf64x4(_mm512_castpd256_pd512(
+                                              _mm256_load_pd(&body[at[6]].vx)),
+                                            _mm256_load_pd(&body[at[14]].vx),
+                                            1);
+      const __m512i first  = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+      const __m512i second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+      const __m512d u0     = _mm512_unpacklo_pd(t0, t1);
+      const __m512d u1     = _mm512_unpackhi_pd(t0, t1);
+      const __m512d u2     = _mm512_unpacklo_pd(t2, t3);
+      const __m512d u3     = _mm512_unpackhi_pd(t2, t3);
+      vx                   = _mm512_permutex2var_pd(u0, first, u2);
+      w                    = _mm512_permutex2var_pd(u0, second, u2);
+      vy                   = _mm512_permutex2var_pd(u1, first, u3);
+      inv_mass             = _mm512_permutex2var_pd(u1, second, u3);
     }
 
-    // Write the eight values of `w` to base + idx6[l] + 2 (the angular
-    // velocities) with scalar stores: cheaper than a scatter.
-    inline void store_spins(double *base, const __m256i idx6, const __m512d w)
+    // The inverse of load_bodies: (vx, vy, w) of lane l to the body at
+    // at[2 l], with one aligned 256-bit store per body (inv_mass, unchanged,
+    // is written back with the velocity).
+    inline void store_bodies(BodySlot            *body,
+                             const std::uint32_t *at,
+                             const __m512d        vx,
+                             const __m512d        vy,
+                             const __m512d        w,
+                             const __m512d        inv_mass)
     {
-      alignas(32) std::int32_t at[8];
-      _mm256_store_si256(reinterpret_cast<__m256i *>(at), idx6);
-      const __m512 v = _mm512_castpd_ps(w);
-      for (int q = 0; q < 4; ++q)
-      {
-        const __m128d pair = _mm_castps_pd(
-          q == 0 ? _mm512_castps512_ps128(v)
-                 : (q == 1 ? _mm512_extractf32x4_ps(v, 1)
-                           : (q == 2 ? _mm512_extractf32x4_ps(v, 2)
-                                     : _mm512_extractf32x4_ps(v, 3))));
-        _mm_storel_pd(base + at[2 * q] + 2, pair);
-        _mm_storeh_pd(base + at[2 * q + 1] + 2, pair);
-      }
+      const __m512i first  = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+      const __m512i second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+      // a0 = [vx0 vx1 w0 w1 | vx4 vx5 w4 w5], a2 = the same for 2, 3, 6, 7;
+      // b0, b2: vy and inv_mass in the same places.
+      const __m512d a0 = _mm512_permutex2var_pd(vx, first, w);
+      const __m512d a2 = _mm512_permutex2var_pd(vx, second, w);
+      const __m512d b0 = _mm512_permutex2var_pd(vy, first, inv_mass);
+      const __m512d b2 = _mm512_permutex2var_pd(vy, second, inv_mass);
+      // Rows (vx, vy, w, inv_mass): t0 = [r0 | r4], t1 = [r1 | r5], t2, t3.
+      const __m512d t0 = _mm512_unpacklo_pd(a0, b0);
+      const __m512d t1 = _mm512_unpackhi_pd(a0, b0);
+      const __m512d t2 = _mm512_unpacklo_pd(a2, b2);
+      const __m512d t3 = _mm512_unpackhi_pd(a2, b2);
+      _mm256_store_pd(&body[at[0]].vx, _mm512_castpd512_pd256(t0));
+      _mm256_store_pd(&body[at[2]].vx, _mm512_castpd512_pd256(t1));
+      _mm256_store_pd(&body[at[4]].vx, _mm512_castpd512_pd256(t2));
+      _mm256_store_pd(&body[at[6]].vx, _mm512_castpd512_pd256(t3));
+      _mm256_store_pd(&body[at[8]].vx, _mm512_extractf64x4_pd(t0, 1));
+      _mm256_store_pd(&body[at[10]].vx, _mm512_extractf64x4_pd(t1, 1));
+      _mm256_store_pd(&body[at[12]].vx, _mm512_extractf64x4_pd(t2, 1));
+      _mm256_store_pd(&body[at[14]].vx, _mm512_extractf64x4_pd(t3, 1));
     }
   } // namespace
 
@@ -165,11 +192,8 @@ namespace slump::dem
                                          double        &dvr)
   {
     const double cone = c.shifted_cone ? 1. : 0.;
-    double      *base = &body[0].vx; // slot s, field f at base[6 s + f]
-    static_assert(sizeof(BodySlot) == 6 * sizeof(double));
-    const __m512i split
-      = _mm512_set_epi32(15, 13, 11, 9, 7, 5, 3, 1, 14, 12, 10, 8, 6, 4, 2, 0);
-    const __m256i six   = _mm256_set1_epi32(6);
+    static_assert(sizeof(BodySlot) == 4 * sizeof(double));
+
     const __m512d zero  = _mm512_setzero_pd();
     const __m512d vcone = _mm512_set1_pd(cone);
     const __m512d vom   = _mm512_set1_pd(omega);
@@ -177,23 +201,34 @@ namespace slump::dem
     const __m512d one   = _mm512_set1_pd(1.);
     __m512d       s_act = zero, s_dv2 = zero, s_dv2rr = zero, s_wr2 = zero,
             s_wrr = zero, s_dvr = zero;
-    unsigned k = begin;
+    // The arrays through restrict pointers: the stores to the body slots
+    // cannot then alias the vectors' data pointers, which the compiler
+    // would otherwise reload at every iteration.
+    const std::uint32_t *__restrict ij_ = c.ij.data();
+    const double *__restrict nx_        = c.nx.data();
+    const double *__restrict ny_        = c.ny.data();
+    const double *__restrict li_        = c.li.data();
+    const double *__restrict lj_        = c.lj.data();
+    double *__restrict r_n_             = c.r_n.data();
+    double *__restrict r_t_             = c.r_t.data();
+    const double *__restrict cohesion_  = c.cohesion.data();
+    const double *__restrict inv_wnn_   = c.inv_wnn.data();
+    const double *__restrict shifted_   = c.shifted.data();
+    const double *__restrict mu_        = c.mu.data();
+    const double *__restrict inv_wtt_   = c.inv_wtt.data();
+    const double *__restrict si_        = c.si.data();
+    const double *__restrict sj_        = c.sj.data();
+    const double *__restrict wnn_       = c.wnn.data();
+    const double *__restrict wtt_       = c.wtt.data();
+    unsigned k                          = begin;
     for (; k + 8 <= end; k += 8)
     {
-      // Slot indices i (even entries of ij) and j (odd), times 6.
-      const __m512i ij
-        = _mm512_permutexvar_epi32(split, _mm512_loadu_si512(&c.ij[2 * k]));
-      const __m256i i6 = _mm256_mullo_epi32(_mm512_castsi512_si256(ij), six);
-      const __m256i j6
-        = _mm256_mullo_epi32(_mm512_extracti64x4_epi64(ij, 1), six);
-      const __m512d avx = _mm512_i32gather_pd(i6, base, 8);
-      const __m512d avy = _mm512_i32gather_pd(i6, base + 1, 8);
-      const __m512d aw  = _mm512_i32gather_pd(i6, base + 2, 8);
-      const __m512d bvx = _mm512_i32gather_pd(j6, base, 8);
-      const __m512d bvy = _mm512_i32gather_pd(j6, base + 1, 8);
-      const __m512d bw  = _mm512_i32gather_pd(j6, base + 2, 8);
-      const __m512d nx  = _mm512_loadu_pd(&c.nx[k]);
-      const __m512d ny  = _mm512_loadu_pd(&c.ny[k]);
+      // Slots i (the even entries of ij) and j (the odd ones).
+      __m512d avx, avy, aw, am, bvx, bvy, bw, bm;
+      load_bodies(body, &ij_[2 * k], avx, avy, aw, am);
+      load_bodies(body, &ij_[2 * k + 1], bvx, bvy, bw, bm);
+      const __m512d nx  = _mm512_loadu_pd(&nx_[k]);
+      const __m512d ny  = _mm512_loadu_pd(&ny_[k]);
       const __m512d dvx = _mm512_sub_pd(bvx, avx);
       const __m512d dvy = _mm512_sub_pd(bvy, avy);
       const __m512d un
@@ -202,26 +237,26 @@ namespace slump::dem
         = _mm512_add_pd(_mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(dvx, ny),
                                                     _mm512_mul_pd(dvy, nx)),
                                       _mm512_mul_pd(aw,
-                                                    _mm512_loadu_pd(&c.li[k]))),
-                        _mm512_mul_pd(bw, _mm512_loadu_pd(&c.lj[k])));
-      const __m512d rn0 = _mm512_loadu_pd(&c.r_n[k]);
-      const __m512d rt0 = _mm512_loadu_pd(&c.r_t[k]);
-      const __m512d coh = _mm512_loadu_pd(&c.cohesion[k]);
+                                                    _mm512_loadu_pd(&li_[k]))),
+                        _mm512_mul_pd(bw, _mm512_loadu_pd(&lj_[k])));
+      const __m512d rn0 = _mm512_loadu_pd(&r_n_[k]);
+      const __m512d rt0 = _mm512_loadu_pd(&r_t_[k]);
+      const __m512d coh = _mm512_loadu_pd(&cohesion_[k]);
       __m512d       rn1 = _mm512_sub_pd(
         _mm512_max_pd(
           _mm512_add_pd(
             _mm512_sub_pd(rn0,
-                          _mm512_mul_pd(un, _mm512_loadu_pd(&c.inv_wnn[k]))),
-            _mm512_loadu_pd(&c.shifted[k])),
+                          _mm512_mul_pd(un, _mm512_loadu_pd(&inv_wnn_[k]))),
+            _mm512_loadu_pd(&shifted_[k])),
           zero),
         coh);
       const __m512d s = _mm512_mul_pd(
-        _mm512_loadu_pd(&c.mu[k]),
+        _mm512_loadu_pd(&mu_[k]),
         _mm512_max_pd(_mm512_add_pd(rn1, _mm512_mul_pd(vcone, coh)), zero));
       const __m512d ns  = _mm512_sub_pd(zero, s);
       __m512d       rt1 = _mm512_min_pd(
         _mm512_max_pd(
-          _mm512_sub_pd(rt0, _mm512_mul_pd(ut, _mm512_loadu_pd(&c.inv_wtt[k]))),
+          _mm512_sub_pd(rt0, _mm512_mul_pd(ut, _mm512_loadu_pd(&inv_wtt_[k]))),
           ns),
         s);
       if (relax)
@@ -231,34 +266,31 @@ namespace slump::dem
       }
       const __m512d dn = _mm512_sub_pd(rn1, rn0);
       const __m512d dt = _mm512_sub_pd(rt1, rt0);
-      _mm512_storeu_pd(&c.r_n[k], rn1);
-      _mm512_storeu_pd(&c.r_t[k], rt1);
+      _mm512_storeu_pd(&r_n_[k], rn1);
+      _mm512_storeu_pd(&r_t_[k], rt1);
       const __m512d px
         = _mm512_add_pd(_mm512_mul_pd(dn, nx), _mm512_mul_pd(dt, ny));
       const __m512d py
         = _mm512_sub_pd(_mm512_mul_pd(dn, ny), _mm512_mul_pd(dt, nx));
-      const __m512d mi = _mm512_loadu_pd(&c.mi[k]);
-      const __m512d mj = _mm512_loadu_pd(&c.mj[k]);
-      store_velocity_pairs(base,
-                           j6,
-                           _mm512_add_pd(bvx, _mm512_mul_pd(mj, px)),
-                           _mm512_add_pd(bvy, _mm512_mul_pd(mj, py)));
-      store_velocity_pairs(base,
-                           i6,
-                           _mm512_sub_pd(avx, _mm512_mul_pd(mi, px)),
-                           _mm512_sub_pd(avy, _mm512_mul_pd(mi, py)));
-      store_spins(base,
-                  i6,
-                  _mm512_add_pd(aw,
-                                _mm512_mul_pd(_mm512_loadu_pd(&c.si[k]), dt)));
-      store_spins(base,
-                  j6,
-                  _mm512_add_pd(bw,
-                                _mm512_mul_pd(_mm512_loadu_pd(&c.sj[k]), dt)));
+      const __m512d mi = am, mj = bm; // the inverse masses
+      store_bodies(body,
+                   &ij_[2 * k + 1],
+                   _mm512_add_pd(bvx, _mm512_mul_pd(mj, px)),
+                   _mm512_add_pd(bvy, _mm512_mul_pd(mj, py)),
+                   _mm512_add_pd(bw,
+                                 _mm512_mul_pd(_mm512_loadu_pd(&sj_[k]), dt)),
+                   bm);
+      store_bodies(body,
+                   &ij_[2 * k],
+                   _mm512_sub_pd(avx, _mm512_mul_pd(mi, px)),
+                   _mm512_sub_pd(avy, _mm512_mul_pd(mi, py)),
+                   _mm512_add_pd(aw,
+                                 _mm512_mul_pd(_mm512_loadu_pd(&si_[k]), dt)),
+                   am);
       if (check)
       {
-        const __m512d  wn  = _mm512_loadu_pd(&c.wnn[k]);
-        const __m512d  wt  = _mm512_loadu_pd(&c.wtt[k]);
+        const __m512d  wn  = _mm512_loadu_pd(&wnn_[k]);
+        const __m512d  wt  = _mm512_loadu_pd(&wtt_[k]);
         const __m512d  dvn = _mm512_mul_pd(wn, dn);
         const __m512d  dvt = _mm512_mul_pd(wt, dt);
         const __m512d  bn  = _mm512_mul_pd(half, _mm512_add_pd(rn1, rn0));

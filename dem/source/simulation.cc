@@ -196,13 +196,13 @@ namespace slump::dem
     contact_set.clear();
     contact_set.shifted_cone = shifted;
     slots.resize(n);
+    slot_levers.resize(n);
     for (std::size_t k = 0; k < n; ++k)
-      slots[g.slot_of[k]] = {d.vx[k],
-                             d.vy[k] - h * prm.gravity,
-                             d.omega[k],
-                             d.inv_mass[k],
-                             d.radius[k],
-                             d.radius[k] * d.inv_inertia[k]};
+    {
+      slots[g.slot_of[k]]
+        = {d.vx[k], d.vy[k] - h * prm.gravity, d.omega[k], d.inv_mass[k]};
+      slot_levers[g.slot_of[k]] = {d.radius[k], d.radius[k] * d.inv_inertia[k]};
+    }
 
     for (const Segment &seg : g.segments)
     {
@@ -286,7 +286,8 @@ namespace slump::dem
         if (g.wall[p])
         {
           const Wall &w = sys.walls[b];
-          slots.push_back({w.vx, w.vy, 0., 0., 0., 0.});
+          slots.push_back({w.vx, w.vy, 0., 0.});
+          slot_levers.push_back({0., 0.});
         }
         const double coh = cohesive ? g.adhesion[p] * h : 0.;
         contact_set.push_back(slot_i,
@@ -309,7 +310,7 @@ namespace slump::dem
       if (last > first)
         contact_set.segments.push_back({seg.block, seg.colour, first, last});
     }
-    contact_set.copy_body_constants(slots);
+    contact_set.copy_body_constants(slot_levers);
     NsgsSolver::apply_impulses(contact_set, slots);
   }
 

@@ -36,18 +36,25 @@
 
 namespace slump::dem
 {
-  /// A body as the solver sees it: its velocity and the constants that map
-  /// an impulse to a velocity change, in one 48-byte record so that a
-  /// contact update reaches all of a body's data through one address. A
-  /// disk is the slot of its index; each wall contact has a slot of its own
-  /// after the disks (the wall's velocity, zero inverse mass and lever
-  /// arm), so that no two contacts share a wall slot.
-  struct BodySlot
+  /// A body as the solver sees it: its velocity and inverse mass in one
+  /// 32-byte record, so that a contact update reaches a body through one
+  /// aligned 256-bit load and store (the SIMD kernel) and the slots of the
+  /// 4,200-disk column take 134 kB. A disk is the slot of its index; each
+  /// wall contact has a slot of its own after the disks (the wall's
+  /// velocity, zero inverse mass), so that no two contacts share a wall
+  /// slot.
+  struct alignas(32) BodySlot
   {
     double vx, vy, w; // velocity and angular velocity
     double inv_mass;  // 1/m (0 for a wall)
-    double lever;     // R, from the centre to the contact point (0: wall)
-    double spin;      // R / I: angular velocity change per unit r_t
+  };
+
+  /// The rotational constants of a body slot, beside the slots (only
+  /// copied into the contacts, see ContactSet::copy_body_constants).
+  struct BodyLever
+  {
+    double lever; // R, from the centre to the contact point (0: wall)
+    double spin;  // R / I: angular velocity change per unit r_t
   };
 
   /// The active contacts of one step, in sweep order, one array per field.
@@ -64,9 +71,10 @@ namespace slump::dem
     std::vector<double>        cohesion;         // F_adh h (0: not cohesive)
     std::vector<double>        shifted;          // cohesion - c_n / W_nn
     std::vector<double>        mu;
-    // Per contact copies of the bodies' constants (inverse masses, lever
-    // arms, R / I), read as contiguous vectors by the SIMD kernel.
-    std::vector<double>  mi, mj, li, lj, si, sj;
+    // Per contact copies of the bodies' lever arms and R / I, read as
+    // contiguous vectors by the kernels (the inverse masses come with the
+    // velocities in the body slots).
+    std::vector<double>  li, lj, si, sj;
     std::vector<double>  gap;      // gap at the middle of the step
     std::vector<double>  r_n, r_t; // impulses, N s / m
     std::vector<Segment> segments; // ranges of the graph's segments
@@ -87,8 +95,9 @@ namespace slump::dem
 
     void clear();
 
-    /// Fill mi ... sj from the body slots (after the last push_back).
-    void copy_body_constants(const std::vector<BodySlot> &bodies);
+    /// Fill li ... sj from the levers of the body slots (after the last
+    /// push_back).
+    void copy_body_constants(const std::vector<BodyLever> &levers);
 
     /// Append one contact between slots i and j with the local Delassus
     /// matrix diag(w_nn, w_tt) and its inverse.

@@ -175,13 +175,14 @@ namespace slump::dem
     void assemble();
     void update();
 
-    System               sys;
-    SimulationParameters prm;
-    Rng                  rng;
-    ContactGraph         contact_graph;
-    ContactSet           contact_set;
-    SlotVelocities       slots;
-    NsgsSolver           solver;
+    System                 sys;
+    SimulationParameters   prm;
+    Rng                    rng;
+    ContactGraph           contact_graph;
+    ContactSet             contact_set;
+    SlotVelocities         slots;
+    std::vector<BodyLever> slot_levers; // beside slots
+    NsgsSolver             solver;
 
     double              current_time        = 0.;
     std::uint64_t       n_steps             = 0;
