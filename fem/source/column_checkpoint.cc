@@ -1,8 +1,6 @@
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/quadrature.h>
 #include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/affine_constraints.h>
 
 #include <slump/common/application.h>
@@ -17,49 +15,6 @@
 namespace slump::fem
 {
   using namespace dealii;
-
-  template <int dim>
-  NodalValuesFunction<dim>::NodalValuesFunction(
-    const Mapping<dim>                  &mapping,
-    const DoFHandler<dim>               &dof_handler,
-    const TrilinosWrappers::MPI::Vector &vector)
-      : Function<dim>(1)
-      , values(Less{1e-9
-                    * (dof_handler.get_triangulation()
-                         .begin_active()
-                         ->minimum_vertex_distance())})
-  {
-    const auto           &fe = dof_handler.get_fe();
-    const Quadrature<dim> support(fe.get_unit_support_points());
-    FEValues<dim> fe_values(mapping, fe, support, update_quadrature_points);
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-      {
-        fe_values.reinit(cell);
-        cell->get_dof_indices(dofs);
-        for (unsigned int i = 0; i < dofs.size(); ++i)
-          values.emplace(fe_values.quadrature_point(i), vector(dofs[i]));
-      }
-  }
-
-  template <int dim>
-  double NodalValuesFunction<dim>::value(const Point<dim> &p,
-                                         const unsigned int) const
-  {
-    const auto it = values.find(p);
-    AssertThrow(it != values.end(),
-                ExcMessage("NodalValuesFunction: not a support point"));
-    return it->second;
-  }
-
-  template <int dim> void reset_level_set_history(LevelSet<dim> &level_set)
-  {
-    const NodalValuesFunction<dim> phi(level_set.get_mapping(),
-                                       level_set.get_dof_handler(),
-                                       level_set.solution());
-    level_set.set_initial_condition(phi, false);
-  }
 
   template <int dim>
   ColumnCheckpoint<dim>::ColumnCheckpoint(const std::string &output_directory)
@@ -112,17 +67,19 @@ namespace slump::fem
     for (auto *v : flow.history_vectors())
       flow_vectors.push_back(v);
     flow_transfer.prepare_for_serialization(flow_vectors);
-    using LevelSetVector = typename LevelSet<dim>::VectorType;
-    parallel::distributed::SolutionTransfer<dim, LevelSetVector> ls_transfer(
-      level_set.get_dof_handler());
-    ls_transfer.prepare_for_serialization(level_set.solution());
+    // phi^n and phi^{n-1}, after the flow's vectors (read() follows this
+    // order), and the level set's BDF time state in the text.
+    level_set.prepare_for_serialization();
     tria.save(base + "mesh");
 
     if (root)
     {
+      CheckpointData all = data;
+      const auto     ls  = level_set.get_time_state();
+      all["level_set_time_state"].assign(ls.begin(), ls.end());
       std::ostringstream s;
       s << std::setprecision(17);
-      for (const auto &[key, values] : data)
+      for (const auto &[key, values] : all)
       {
         s << key << " " << values.size();
         for (const double v : values)
@@ -168,13 +125,16 @@ namespace slump::fem
         in >> v;
       data[key] = values;
     }
-    if (data.count("time") == 0)
+    if (data.count("time") == 0 || data.count("level_set_time_state") == 0
+        || data.at("level_set_time_state").size() != 4)
       throw slump::RunFailure("checkpoint: " + directory + "/" + slot
-                              + "/state.txt is incomplete");
+                              + "/state.txt is incomplete or was written by "
+                                "an older slump-fem (no level-set time "
+                                "state); delete the checkpoint directory to "
+                                "start afresh");
 
     tria.load(directory + "/" + slot + "/mesh");
     flow.setup_dofs(data.at("time").at(0));
-    level_set.setup_dofs();
 
     // Same order as in write(): the flow's vectors, then the level set.
     {
@@ -203,28 +163,11 @@ namespace slump::fem
         *ghosted[i] = owned[i];
       }
     }
-    {
-      using LevelSetVector = typename LevelSet<dim>::VectorType;
-      parallel::distributed::SolutionTransfer<dim, LevelSetVector> transfer(
-        level_set.get_dof_handler());
-      LevelSetVector owned(level_set.get_dof_handler().locally_owned_dofs(),
-                           comm);
-      transfer.deserialize(owned);
-      level_set.get_constraints().distribute(owned);
-      LevelSetVector ghosted(level_set.get_dof_handler().locally_owned_dofs(),
-                             DoFTools::extract_locally_relevant_dofs(
-                               level_set.get_dof_handler()),
-                             comm);
-      ghosted = owned;
-      const NodalValuesFunction<dim> phi(level_set.get_mapping(),
-                                         level_set.get_dof_handler(),
-                                         ghosted);
-      level_set.set_initial_condition(phi, false);
-    }
+    level_set.deserialize();
+    const auto &ls = data.at("level_set_time_state");
+    level_set.set_time_state({{ls[0], ls[1], ls[2], ls[3]}});
     return data;
   }
 
-  template class NodalValuesFunction<2>;
-  template void reset_level_set_history(LevelSet<2> &);
   template class ColumnCheckpoint<2>;
 } // namespace slump::fem

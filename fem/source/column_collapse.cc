@@ -684,9 +684,6 @@ namespace slump::fem
       if (P.checkpoint.interval > 0 && step % P.checkpoint.interval == 0)
       {
         save();
-        // The resumed run restarts the level set's BDF here; so does this
-        // one (column_checkpoint.h).
-        reset_level_set_history(level_set);
       }
       const int signal_received
         = Utilities::MPI::max(int(received_signal), comm);

@@ -90,7 +90,8 @@ column_check(mpi_runout "column_serial_t1;column_mpi2_t1"
 # 6. Checkpoint/restart on the reference case to t = 1 with a checkpoint
 #    every 10 steps: killed (SIGKILL) after its second checkpoint and
 #    resumed, the run ends with the runout of the uninterrupted run to 1e-8;
-#    SIGTERM writes a checkpoint and exits with code 4, and the run resumes.
+#    SIGTERM writes a checkpoint and exits with code 4, and the run resumed
+#    from it also repeats the uninterrupted one to 1e-8.
 add_test(NAME fem.column.restart
   COMMAND ${SLUMP_PYTHON} ${_col_py} restart $<TARGET_FILE:slump-fem>
           ${_col_prm}/column_collapse.prm ${_col_out}/restart

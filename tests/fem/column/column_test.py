@@ -274,13 +274,16 @@ def main():
         c = summary(termed)
         if r.returncode != 0 or not c["resumed"]:
             fail("resuming after SIGTERM failed")
-        # The SIGTERM checkpoint falls between the periodic ones, where the
-        # level set's BDF history is restarted only in the resumed run:
-        # the same answer to the level set's time-discretisation error.
-        print("SIGTERM + resume: runout %.8f vs %.8f" %
-              (c["runout_final"], a["runout_final"]))
-        if abs(c["runout_final"] - a["runout_final"]) > 1e-3:
-            fail("resuming after SIGTERM changed the runout")
+        # The SIGTERM checkpoint falls between the periodic ones; both BDF2
+        # histories and the step-size state are restored exactly, so the
+        # resumed run repeats the uninterrupted one (to round-off of the
+        # serialised mesh transfer, far below 1e-8).
+        d = abs(c["runout_final"] - a["runout_final"])
+        print("SIGTERM + resume: runout %.12f vs %.12f uninterrupted, |diff| "
+              "%.3e (tolerance 1e-8)" % (c["runout_final"], a["runout_final"],
+                                         d))
+        if d > 1e-8 or a["n_steps"] != c["n_steps"]:
+            fail("resuming after SIGTERM changed the run")
         return 0
 
     fail("unknown mode " + mode)

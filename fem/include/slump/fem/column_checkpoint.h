@@ -5,7 +5,9 @@
 // A checkpoint holds the mesh (p4est's own serialisation,
 // Triangulation::save()), the flow's solution and both BDF history vectors
 // and the level set (parallel::distributed::SolutionTransfer attached to
-// the same save), and the driver's state: time, step, previous step, the
+// the same save; the level set's phi^n and phi^{n-1} through its own
+// prepare_for_serialization()), and the driver's state: time, step,
+// previous step, the level set's BDF time state, the
 // output counters, the measurements' lattice and tracers and the stability
 // monitor (a text file of named lists of doubles written with 17
 // significant digits, so that they round-trip exactly).
@@ -15,14 +17,11 @@
 // after the slot has been written, so that a run killed while writing a
 // checkpoint resumes from the previous one.
 //
-// Resuming must give the same answer as not stopping (to 1e-8 in the
-// runout). The flow's BDF history is restored exactly; the level set's
-// BDF history is not accessible from outside its class, so the driver
-// restarts the level set's BDF (one BDF1 step) at every checkpoint, in the
-// uninterrupted run as in the resumed one (reset_level_set_history()):
-// both then take the same steps.
+// Resuming gives the same answer as not stopping: both BDF2 histories (the
+// flow's and the level set's) and every step-size state are restored
+// exactly, so the resumed run takes the steps the uninterrupted one takes,
+// whether the checkpoint was periodic or written on a signal.
 
-#include <deal.II/base/function.h>
 #include <deal.II/distributed/tria.h>
 
 #include <slump/fem/level_set.h>
@@ -35,42 +34,6 @@
 namespace slump::fem
 {
   using CheckpointData = std::map<std::string, std::vector<double>>;
-
-  /// The finite-element function of a vector given by its nodal values,
-  /// evaluated at the support points of the same FE on the same mesh only
-  /// (an exact copy through VectorTools::interpolate).
-  template <int dim> class NodalValuesFunction : public dealii::Function<dim>
-  {
-  public:
-    NodalValuesFunction(const dealii::Mapping<dim>    &mapping,
-                        const dealii::DoFHandler<dim> &dof_handler,
-                        const dealii::TrilinosWrappers::MPI::Vector &values);
-    double value(const dealii::Point<dim> &p,
-                 const unsigned int        component = 0) const override;
-
-  private:
-    struct Less
-    {
-      double tolerance;
-      bool   operator()(const dealii::Point<dim> &a,
-                      const dealii::Point<dim> &b) const
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-        {
-          if (a[d] < b[d] - tolerance)
-            return true;
-          if (a[d] > b[d] + tolerance)
-            return false;
-        }
-        return false;
-      }
-    };
-    std::map<dealii::Point<dim>, double, Less> values;
-  };
-
-  /// Restart the level set's time history at its current value (the next
-  /// step is BDF1): interpolate phi^n onto itself.
-  template <int dim> void reset_level_set_history(LevelSet<dim> &level_set);
 
   template <int dim> class ColumnCheckpoint
   {
