@@ -38,9 +38,11 @@ namespace slump::fem
     TimerOutput::Scope t(timer, "assembly");
     const bool         matrix = linearisation != Linearisation::residual_only;
     const bool         newton = linearisation == Linearisation::newton;
-    const bool schur    = matrix && linear_solver.needs_pressure_matrices();
-    const bool laplace  = schur && !td.steady;
-    const bool unsteady = !td.steady;
+    const bool   schur    = matrix && linear_solver.needs_pressure_matrices();
+    const bool   laplace  = schur && !td.steady;
+    const bool   unsteady = !td.steady;
+    const double laplace_open_penalty
+      = linear_solver.parameters().laplace_open_penalty;
 
     if (matrix)
       system_matrix = 0.;
@@ -229,7 +231,7 @@ namespace slump::fem
                 local_mass(i, j) += N[i] * N[j] / eta * JxW;
               if (laplace)
                 local_laplace(i, j)
-                  += (gradN[i] * gradN[j]) / (rho * td.a0) * JxW;
+                  += (gradN[i] * gradN[j]) / rho * JxW; // x 1/a0: solve()
               continue;
             }
             local_matrix(i, j) += a * JxW;
@@ -244,6 +246,28 @@ namespace slump::fem
               && boundary.is_open(cell->face(f)->boundary_id()))
           {
             fe_face_values.reinit(cell, f);
+            if (laplace && laplace_open_penalty > 0.)
+            {
+              // The pressure is fixed by the traction there: a weak
+              // Dirichlet condition (penalty c/h, 1/rho of the cell) makes
+              // the preconditioner's Laplacian the Cahouet-Chabard one
+              // (and non-singular).
+              double inv_rho = 0., volume = 0.;
+              for (unsigned int q = 0; q < nq; ++q)
+                inv_rho += fe_values.JxW(q) / out.density[q],
+                  volume += fe_values.JxW(q);
+              const double c = laplace_open_penalty * inv_rho / volume
+                               / cell->minimum_vertex_distance();
+              for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                for (unsigned int i = 0; i < dpc; ++i)
+                  if (component[i] == dim)
+                    for (unsigned int j = 0; j < dpc; ++j)
+                      if (component[j] == dim)
+                        local_laplace(i, j)
+                          += c * fe_face_values.shape_value(i, q)
+                             * fe_face_values.shape_value(j, q)
+                             * fe_face_values.JxW(q);
+            }
             for (unsigned int q = 0; q < face_quadrature.size(); ++q)
             {
               const double p0

@@ -31,6 +31,7 @@ namespace slump::fem
     VectorType trial(owned_partitioning, comm), base(owned_partitioning, comm);
 
     double residual = 0., tolerance = 0.;
+    double previous_residual = 0., previous_forcing = 0.;
     for (unsigned int k = 0;; ++k)
     {
       const bool use_newton
@@ -82,11 +83,17 @@ namespace slump::fem
       solve_timer.start();
       update = 0.;
       {
-        TimerOutput::Scope t(timer, "linear solve");
-        const bool         rebuild
-          = k == 0 || linear_solver.parameters().rebuild_every_iteration
-            || linear_solver.parameters().type
-                 == LinearSolverParameters::Type::direct;
+        TimerOutput::Scope    t(timer, "linear solve");
+        LinearSolver::Request request;
+        request.first_iteration    = k == 0;
+        request.relative_tolerance = linear_solver.forcing_term(
+          k, residual, previous_residual, previous_forcing);
+        // No digits below what the nonlinear iteration asks for.
+        request.absolute_tolerance
+          = linear_solver.parameters().nonlinear_tolerance_fraction * tolerance;
+        request.laplace_scale = td.a0;
+        previous_forcing      = request.relative_tolerance;
+        previous_residual     = residual;
         LinearSolver::Result result;
         try
         {
@@ -98,7 +105,7 @@ namespace slump::fem
               : nullptr,
             update,
             system_rhs,
-            rebuild);
+            request);
         }
         catch (const slump::RunFailure &e)
         {
@@ -109,6 +116,11 @@ namespace slump::fem
           throw slump::RunFailure(s.str());
         }
         record.linear_iterations = result.iterations;
+        record.linear_tolerance
+          = residual > 0. ? result.tolerance / residual : 0.;
+        record.rebuilt        = result.rebuilt;
+        record.linear_setup_s = result.setup_time;
+        record.linear_solve_s = result.solve_time;
         stats.linear_iterations += result.iterations;
       }
       zero_constraints.distribute(update);

@@ -188,7 +188,11 @@ namespace slump::fem
                        "residual",
                        "newton",
                        "step_length",
-                       "linear_iterations"});
+                       "linear_iterations",
+                       "linear_tolerance",
+                       "preconditioner_rebuilt",
+                       "linear_setup_s",
+                       "linear_solve_s"});
       if (have_exact)
         convergence.open(dir + "convergence.csv",
                          {"cycle",
@@ -255,7 +259,11 @@ namespace slump::fem
                                 h.residual,
                                 h.newton ? 1. : 0.,
                                 h.step_length,
-                                double(h.linear_iterations)});
+                                double(h.linear_iterations),
+                                h.linear_tolerance,
+                                h.rebuilt ? 1. : 0.,
+                                h.linear_setup_s,
+                                h.linear_solve_s});
       };
 
       t                        = 0.;

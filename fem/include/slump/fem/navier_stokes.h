@@ -51,6 +51,10 @@ namespace slump::fem
     bool         newton            = false;
     double       step_length       = 1.; // line-search alpha
     unsigned int linear_iterations = 0;
+    double       linear_tolerance  = 0.;    // relative to |R|
+    bool         rebuilt           = false; // preconditioner (re)built
+    double       linear_setup_s    = 0.;
+    double       linear_solve_s    = 0.;
   };
 
   struct NonlinearSolveStatistics
