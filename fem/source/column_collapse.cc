@@ -663,7 +663,7 @@ namespace slump::fem
       }
       {
         TimerOutput::Scope ts(timer, "measurements");
-        measure.update(dt);
+        measure.update(t, dt);
       }
       const double       ugmax = measure_and_record(&s, dt, ls_its);
       std::ostringstream extra;

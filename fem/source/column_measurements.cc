@@ -263,13 +263,18 @@ namespace slump::fem
     return Utilities::MPI::max(m, triangulation.get_communicator());
   }
 
-  template <int dim> void ColumnMeasurements<dim>::update(const double dt)
+  template <int dim>
+  void ColumnMeasurements<dim>::update(const double t, const double dt)
   {
-    std::vector<double> phi;
-    const auto          u = velocities(lattice_points, &phi);
-    for (unsigned int k = 0; k < lattice_points.size(); ++k)
-      if (phi[k] < 0.)
-        max_speed[k] = std::max(max_speed[k], u[k].norm() / velocity_scale);
+    if (output.rupture_detection_time <= 0.
+        || t <= output.rupture_detection_time * (1. + 1e-12))
+    {
+      std::vector<double> phi;
+      const auto          u = velocities(lattice_points, &phi);
+      for (unsigned int k = 0; k < lattice_points.size(); ++k)
+        if (phi[k] < 0.)
+          max_speed[k] = std::max(max_speed[k], u[k].norm() / velocity_scale);
+    }
     const auto ut = velocities(tracers, nullptr);
     for (unsigned int k = 0; k < tracers.size(); ++k)
     {

@@ -360,6 +360,17 @@ namespace slump::fem
                       Patterns::Double(0.),
                       "In sqrt(g R0): the paper's 1e-2 (Fig. 4 dashed line).");
     prm.declare_entry(
+      "Rupture detection time",
+      "0",
+      Patterns::Double(0.),
+      "Simulated time up to which the lattice records the speeds that "
+      "define the moved region and the rupture line (0: the whole run). "
+      "A dry column keeps failing behind its first rupture surface, so the "
+      "region moved over the whole run ends at a lower angle than the "
+      "incipient failure; a time early in the collapse measures the first "
+      "surface (doc/column.md, the rupture angle against the detection "
+      "time).");
+    prm.declare_entry(
       "Corner margin",
       "0.4",
       Patterns::Double(0.),
@@ -375,16 +386,17 @@ namespace slump::fem
   void ColumnOutputParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Output");
-    directory         = prm.get("Directory");
-    field_interval    = prm.get_double("Field interval");
-    write_fields      = prm.get_bool("Write fields");
-    write_png         = prm.get_bool("Write PNG");
-    python            = prm.get("Python");
-    plot_script       = prm.get("Plot script");
-    rupture_samples_x = prm.get_integer("Rupture samples along x");
-    rupture_samples_y = prm.get_integer("Rupture samples along y");
-    rupture_threshold = prm.get_double("Rupture threshold");
-    corner_margin     = prm.get_double("Corner margin");
+    directory              = prm.get("Directory");
+    field_interval         = prm.get_double("Field interval");
+    write_fields           = prm.get_bool("Write fields");
+    write_png              = prm.get_bool("Write PNG");
+    python                 = prm.get("Python");
+    plot_script            = prm.get("Plot script");
+    rupture_samples_x      = prm.get_integer("Rupture samples along x");
+    rupture_samples_y      = prm.get_integer("Rupture samples along y");
+    rupture_threshold      = prm.get_double("Rupture threshold");
+    corner_margin          = prm.get_double("Corner margin");
+    rupture_detection_time = prm.get_double("Rupture detection time");
     prm.leave_subsection();
     if (directory.empty())
       throw slump::BadInput("Output/Directory: must not be empty");

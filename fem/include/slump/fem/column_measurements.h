@@ -89,9 +89,10 @@ namespace slump::fem
     /// max |u| where phi < 0 (collective).
     double granular_max_speed() const;
 
-    /// Record the lattice speeds and move the tracers by dt with the
-    /// current velocity (collective; call once per step).
-    void update(double dt);
+    /// Record the lattice speeds (while t <= the rupture detection time, if
+    /// one is set) and move the tracers by dt with the current velocity
+    /// (collective; call once per step, t at the end of the step).
+    void update(double t, double dt);
 
     RuptureLine rupture_line() const;
     /// Deformation of the tracers above the rupture line, farther than

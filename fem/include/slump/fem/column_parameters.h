@@ -94,16 +94,17 @@ namespace slump::fem
   /// Subsection "Output".
   struct ColumnOutputParameters
   {
-    std::string  directory         = "output-column";
-    double       field_interval    = 0.5; // simulated time; 0: none
-    bool         write_fields      = true;
-    bool         write_png         = false;
-    std::string  python            = "/usr/bin/python3";
-    std::string  plot_script       = "";
-    unsigned int rupture_samples_x = 80; // lattice in the initial column
-    unsigned int rupture_samples_y = 40;
-    double       rupture_threshold = 0.01; // in sqrt(g R0)
-    double       corner_margin     = 0.4;  // in H0
+    std::string  directory              = "output-column";
+    double       field_interval         = 0.5; // simulated time; 0: none
+    bool         write_fields           = true;
+    bool         write_png              = false;
+    std::string  python                 = "/usr/bin/python3";
+    std::string  plot_script            = "";
+    unsigned int rupture_samples_x      = 80; // lattice in the initial column
+    unsigned int rupture_samples_y      = 40;
+    double       rupture_threshold      = 0.01; // in sqrt(g R0)
+    double       corner_margin          = 0.4;  // in H0
+    double       rupture_detection_time = 0.;   // 0: the whole run
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void        parse_parameters(dealii::ParameterHandler &prm);
