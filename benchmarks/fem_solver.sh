@@ -1,18 +1,45 @@
 #!/bin/bash
-# Benchmark of the continuum solver core (not part of ctest): for a Bagnold
-# layer (steady Newton, mu(I)) and a variable-viscosity Stokes/Oseen
-# problem (BDF2 steps, viscosity contrast 1e5), both of ~1e5 unknowns, and
-# the 17.9k-DoF Stokes case that numerics.md's yardstick refers to, print
-# per run: DoFs, nonlinear iterations, linear iterations, and the time per
-# step of assembly and of the linear solves, for the direct (MUMPS) and
-# the iterative (FGMRES + AMG / Cahouet-Chabard) solver, serial and on 2
-# MPI ranks.
+# Benchmark of the continuum solver core (not part of ctest): the
+# variable-viscosity Stokes/Oseen problem of benchmarks/fem_stokes_contrast.prm
+# (5 BDF steps, viscosity contrast 1e5, Newton) at 17.9k DoFs (the size of
+# numerics.md's yardstick) and 98k DoFs, with the direct (MUMPS) and the
+# iterative (FGMRES + AMG / Cahouet-Chabard) solver, serial and on 2 MPI
+# ranks. Per run it prints DoFs, nonlinear and linear iterations, assembly
+# and solve time per step, and the linear solves split into
+#   cold: the first nonlinear iteration of a step (from the extrapolated
+#         state; the AMG is built there unless 'Preconditioner rebuild'
+#         keeps the previous one; "built" counts the solves that built it),
+#   warm: the later iterations of the same step (the update from the
+#         current iterate, tolerance tied to the nonlinear residual, the
+#         preconditioner reused when allowed),
+# with the mean iterations and seconds (set-up + iterations) per solve, and
+# the mean set-up time of the solves that built the AMG (for the direct
+# solver: the factorisation). FGMRES rows:
+#   fgmres           the defaults (adaptive AMG reuse, Eisenstat-Walker);
+#   fgmres-fixed     relative tolerance 1e-6 for every solve, AMG rebuilt
+#                    at each step's first iteration: the yardstick's setting
+#                    (cold = built AMG + 1e-6 reduction; warm = from the
+#                    previous iterate to the nonlinear tolerance);
+#   fgmres-previous  the settings before issue 3's changes (AMG rebuilt per
+#                    solve, 1e-6 for every solve, no open-boundary term in
+#                    the Schur-complement Laplacian), for comparison under
+#                    the same machine load. Not bitwise the old code: its
+#                    Laplacian was weighted by dt/rho instead of 1/rho with
+#                    a0 applied afterwards; being pure Neumann (singular),
+#                    its AMG is round-off sensitive and the old code took
+#                    ~50 iterations per solve where this row takes ~70.
+# The 17.9k runs are repeated (REPEAT, default 3) and every figure is the
+# minimum over the repetitions (the machine is shared: the minimum is the
+# least disturbed figure; iteration counts are deterministic).
+# With BAGNOLD=1 the steady mu(I) Bagnold layer (84k DoFs, Newton) is run
+# too (the FGMRES runs take several minutes each).
 #
 # usage: benchmarks/fem_solver.sh [BUILD_DIR]   (default: build-release,
 #        configured as Release and built if slump-fem is missing)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-$ROOT/build-release}
+REPEAT=${REPEAT:-3}
 if [ ! -x "$BUILD/fem/slump-fem" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DSLUMP_BUILD_DEM=OFF \
     -DSLUMP_BUILD_TESTS=OFF > /dev/null
@@ -20,12 +47,26 @@ if [ ! -x "$BUILD/fem/slump-fem" ]; then
 fi
 EXE=$BUILD/fem/slump-fem
 WORK=$(mktemp -d /tmp/slump-fem-bench.XXXXXX)
+echo "start $(date -u "+%H:%M UTC %d %b %Y"), load average: $(cut -d" " -f1-3 /proc/loadavg)"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 MPIRUN=$(command -v mpirun || command -v mpiexec)
 
 # make_prm NAME BASE REPS REFS SOLVER [extra .prm lines]
 make_prm() {
   local name=$1 base=$2 reps=$3 refs=$4 solver=$5 extra=${6:-}
+  local type=$solver linear=""
+  case $solver in
+    fgmres-fixed)
+      type=fgmres
+      linear='  set Forcing term = fixed
+  set Preconditioner rebuild = every step' ;;
+    fgmres-previous)
+      type=fgmres
+      linear='  set Forcing term = fixed
+  set Nonlinear tolerance fraction = 0
+  set Preconditioner rebuild = every iteration
+  set Pressure Laplacian open-boundary penalty = 0' ;;
+  esac
   cat > "$WORK/$name.prm" <<PRM
 include $base
 subsection Geometry
@@ -33,8 +74,9 @@ subsection Geometry
   set Global refinements = $refs
 end
 subsection Linear solver
-  set Type = $solver
+  set Type = $type
   set Relative tolerance = 1e-6
+$linear
 end
 subsection Nonlinear solver
   set Verbose = false
@@ -65,50 +107,89 @@ run() { # run NAME NP
   fi
 }
 
-for solver in direct fgmres; do
-  make_prm stokes17k_$solver "$ROOT/benchmarks/fem_stokes_contrast.prm" "11, 11" 2 $solver
-  make_prm stokes98k_$solver "$ROOT/benchmarks/fem_stokes_contrast.prm" "13, 13" 3 $solver
-  make_prm bagnold84k_$solver "$ROOT/parameter_files/fem_bagnold_22.prm" "3, 3" 5 $solver "$BAGNOLD_EXTRA"
-done
-for solver in direct fgmres; do
-  run stokes17k_$solver 1
-  for np in 1 2; do
-    cp "$WORK/stokes98k_$solver.prm" "$WORK/stokes98k_${solver}_np$np.prm"
-    sed -i "s|$WORK/stokes98k_$solver\$|$WORK/stokes98k_${solver}_np$np|" "$WORK/stokes98k_${solver}_np$np.prm"
-    run stokes98k_${solver}_np$np $np
-    cp "$WORK/bagnold84k_$solver.prm" "$WORK/bagnold84k_${solver}_np$np.prm"
-    sed -i "s|$WORK/bagnold84k_$solver\$|$WORK/bagnold84k_${solver}_np$np|" "$WORK/bagnold84k_${solver}_np$np.prm"
-    run bagnold84k_${solver}_np$np $np
+RUNS=()
+STOKES=$ROOT/benchmarks/fem_stokes_contrast.prm
+for np in 1 2; do
+  for solver in direct fgmres fgmres-fixed fgmres-previous; do
+    [ "$np" = 2 ] && [ "$solver" != direct ] && [ "$solver" != fgmres ] && continue
+    for r in $(seq "$REPEAT"); do
+      make_prm stokes17k_${solver}_np${np}_r$r "$STOKES" "11, 11" 2 $solver
+      run stokes17k_${solver}_np${np}_r$r $np
+    done
+    RUNS+=("stokes17k_${solver}_np${np}")
   done
 done
+for np in 1 2; do
+  for solver in direct fgmres fgmres-fixed; do
+    [ "$np" = 2 ] && [ "$solver" = fgmres-fixed ] && continue
+    make_prm stokes98k_${solver}_np${np}_r1 "$STOKES" "13, 13" 3 $solver
+    run stokes98k_${solver}_np${np}_r1 $np
+    RUNS+=("stokes98k_${solver}_np${np}")
+  done
+done
+if [ "${BAGNOLD:-0}" = 1 ]; then
+  for np in 1 2; do
+    for solver in direct fgmres; do
+      make_prm bagnold84k_${solver}_np${np}_r1 "$ROOT/parameter_files/fem_bagnold_22.prm" \
+        "3, 3" 5 $solver "$BAGNOLD_EXTRA"
+      run bagnold84k_${solver}_np${np}_r1 $np
+      RUNS+=("bagnold84k_${solver}_np${np}")
+    done
+  done
+fi
 
-/usr/bin/python3 - "$WORK" <<'PY'
-import csv, json, os, sys
-work = sys.argv[1]
-runs = ["stokes17k_direct", "stokes17k_fgmres"] + [
-    f"{case}_{s}_np{n}" for case in ("stokes98k", "bagnold84k")
-    for s in ("direct", "fgmres") for n in (1, 2)]
-print(f"{'run':28s} {'ranks':>5s} {'dofs':>7s} {'steps':>5s} {'nonlin/step':>11s} "
-      f"{'lin/solve':>9s} {'assembly/step s':>15s} {'solve/step s':>12s} "
-      f"{'solve/lin.solve s':>17s} {'wall s':>7s}")
-for r in runs:
-    d = os.path.join(work, r)
-    try:
-        s = json.load(open(os.path.join(d, "summary.json")))
-        ts = list(csv.DictReader(open(os.path.join(d, "time_series.csv"))))
-    except OSError:
-        print(f"{r:28s} (failed)")
-        continue
+/usr/bin/python3 - "$WORK" "${RUNS[@]}" <<'PY'
+import csv, glob, json, os, sys
+work, runs = sys.argv[1], sys.argv[2:]
+
+def figures(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    ts = list(csv.DictReader(open(os.path.join(d, "time_series.csv"))))
+    it = [r for r in csv.DictReader(open(os.path.join(d, "nonlinear.csv")))
+          if float(r["linear_iterations"]) > 0]
     n = len(ts)
-    nl = sum(float(t["nonlinear_iterations"]) for t in ts)
-    lin = sum(float(t["linear_iterations"]) for t in ts)
-    asm = sum(float(t["assembly_s"]) for t in ts) / n
-    sol = sum(float(t["solve_s"]) for t in ts) / n
-    solves = max(nl, 1)
-    print(f"{r:28s} {s['mpi_ranks']:5d} {s['n_dofs']:7d} {n:5d} {nl / n:11.1f} "
-          f"{lin / solves:9.1f} {asm:15.3f} {sol:12.3f} "
-          f"{sum(float(t['solve_s']) for t in ts) / solves:17.3f} {s['wall_time_s']:7.1f}")
-print("assembly/step includes the line-search residuals; lin/solve is 1 for")
-print("the direct solver (one factorisation + solve per nonlinear iteration).")
+    f = {"ranks": s["mpi_ranks"], "dofs": s["n_dofs"], "steps": n,
+         "nl": sum(float(t["nonlinear_iterations"]) for t in ts) / n,
+         "lin": sum(float(t["linear_iterations"]) for t in ts) / n,
+         "asm": sum(float(t["assembly_s"]) for t in ts) / n,
+         "sol": sum(float(t["solve_s"]) for t in ts) / n,
+         "wall": s["wall_time_s"]}
+    for key, rows in (("cold", [r for r in it if r["iteration"] == "0"]),
+                      ("warm", [r for r in it if r["iteration"] != "0"])):
+        m = max(len(rows), 1)
+        f[key + "_n"] = len(rows)
+        f[key + "_its"] = sum(float(r["linear_iterations"]) for r in rows) / m
+        f[key + "_s"] = sum(float(r["linear_setup_s"]) + float(r["linear_solve_s"])
+                            for r in rows) / m
+        f[key + "_built"] = sum(float(r["preconditioner_rebuilt"]) for r in rows)
+    b = [float(r["linear_setup_s"]) for r in it if r["preconditioner_rebuilt"] == "1"]
+    f["build_s"] = sum(b) / max(len(b), 1)
+    return f
+
+print(f"{'run':30s} {'np':>2s} {'dofs':>6s} {'nl/st':>5s} {'lin/st':>6s} "
+      f"{'asm/st s':>8s} {'sol/st s':>8s} | {'cold n':>6s} {'its':>5s} {'s':>6s} "
+      f"{'built':>5s} | {'warm n':>6s} {'its':>5s} {'s':>6s} | {'build s':>7s} {'wall s':>6s}")
+for r in runs:
+    reps = sorted(glob.glob(os.path.join(work, r + "_r*")))
+    fs = []
+    for d in reps:
+        try:
+            fs.append(figures(d))
+        except (OSError, KeyError, ValueError):
+            pass
+    if not fs:
+        print(f"{r:30s} (failed)")
+        continue
+    f = {k: (min(x[k] for x in fs) if isinstance(fs[0][k], float) else fs[0][k])
+         for k in fs[0]}
+    print(f"{r:30s} {f['ranks']:2d} {f['dofs']:6d} {f['nl']:5.1f} {f['lin']:6.1f} "
+          f"{f['asm']:8.3f} {f['sol']:8.3f} | {f['cold_n']:6d} {f['cold_its']:5.1f} "
+          f"{f['cold_s']:6.3f} {f['cold_built']:5.0f} | {f['warm_n']:6d} "
+          f"{f['warm_its']:5.1f} {f['warm_s']:6.3f} | {f['build_s']:7.3f} {f['wall']:6.1f}"
+          + (f"  (min of {len(fs)})" if len(fs) > 1 else ""))
+print("nl/st, lin/st: nonlinear and linear iterations per step (lin = 1 per")
+print("direct solve); asm/st includes the line-search residuals; cold/warm s:")
+print("mean set-up + iteration seconds per solve; build s: mean set-up of the")
+print("solves that built the AMG (direct: the factorisation).")
 PY
-echo "(run directories in $WORK)"
+echo "(run directories in $WORK; load average: $(cut -d' ' -f1-3 /proc/loadavg))"
