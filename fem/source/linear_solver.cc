@@ -20,10 +20,14 @@ namespace slump::fem
                       "direct",
                       Patterns::Selection("direct|fgmres"),
                       "direct: sparse direct solver through Trilinos Amesos "
-                      "(fastest for 2-D problems up to ~1e5 unknowns); "
-                      "fgmres: FGMRES with the block-triangular "
-                      "AMG / Cahouet-Chabard preconditioner (large or "
-                      "parallel runs).");
+                      "(robust; the choice for 2-D mu(I) problems, where "
+                      "FGMRES needs the clipped Newton tangent and many "
+                      "more Newton steps); fgmres: FGMRES with the "
+                      "block-triangular AMG / Cahouet-Chabard "
+                      "preconditioner (large or parallel runs; 20-40 % "
+                      "less solve time per step than direct on the "
+                      "1e5-contrast Stokes/Oseen benchmark at 1.8e4 and 1e5 "
+                      "unknowns).");
     prm.declare_entry("Direct solver package",
                       "Amesos_Mumps",
                       Patterns::Selection("Amesos_Mumps|Amesos_Klu|"
@@ -55,7 +59,9 @@ namespace slump::fem
                       Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|"
                                           "Jacobi|ILU"),
                       "Smoother of the velocity AMG (Trilinos ML). Chebyshev "
-                      "is the fastest here and the same in serial and in "
+                      "measured fastest (symmetric Gauss-Seidel and ILU: "
+                      "~20 % fewer iterations, ~1.5x the time per "
+                      "iteration) and is the same in serial and in "
                       "parallel; the Gauss-Seidel and ILU variants work "
                       "rank-locally.");
     prm.declare_entry("AMG aggregation threshold",
