@@ -105,6 +105,47 @@ TEST(RunIO, ParameterFileErrorsNameFileLineAndEntry)
                slump::BadInput);
 }
 
+TEST(RunIO, EntriesSetInTheFileAreLocatedForLaterErrors)
+{
+  // A value rejected after parsing (by parse_parameters or a solver) is
+  // reported with the file and line of its `set`, through an include.
+  const auto dir = scratch("prm_locations");
+  slump::prepare_output_directory(dir);
+  std::ofstream(dir + "/base.prm")
+    << "subsection Output\n  set Directory = out\nend\n";
+  std::ofstream(dir + "/case.prm")
+    << "include " << dir << "/base.prm\n# a comment\n"
+    << "subsection Mesh refinement\n  subsection Band\n"
+    << "    set Width = \\\n      3\n  end\nend\n"
+    << "subsection Output\n  set Directory =\nend\n";
+  dealii::ParameterHandler prm;
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory", "x", dealii::Patterns::Anything(), "doc");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh refinement");
+  prm.enter_subsection("Band");
+  prm.declare_entry("Width", "1", dealii::Patterns::Double(0.), "doc");
+  prm.declare_entry("Unset", "1", dealii::Patterns::Double(0.), "doc");
+  prm.leave_subsection();
+  prm.leave_subsection();
+  slump::parse_parameter_file(prm, dir + "/case.prm");
+  // The last set wins (line 10 of case.prm, not line 2 of base.prm); the
+  // continued line is located at its first line.
+  EXPECT_EQ(slump::entry_location("Output/Directory"), dir + "/case.prm:10");
+  EXPECT_EQ(slump::entry_location("Mesh refinement/Band/Width"),
+            dir + "/case.prm:5");
+  EXPECT_EQ(slump::entry_location("Mesh refinement/Band/Unset"), "");
+  EXPECT_EQ(slump::locate_entry_message("Output/Directory: must not be empty"),
+            dir + "/case.prm:10: Output/Directory: must not be empty");
+  EXPECT_EQ(slump::locate_entry_message("Output/Directory = 'x': not writable"),
+            dir + "/case.prm:10: Output/Directory = 'x': not writable");
+  // Not an entry path, or an entry that kept its default: unchanged.
+  EXPECT_EQ(slump::locate_entry_message("Output/Directoryx: y"),
+            "Output/Directoryx: y");
+  EXPECT_EQ(slump::locate_entry_message("Mesh refinement/Band/Unset: y"),
+            "Mesh refinement/Band/Unset: y");
+}
+
 TEST(RunIO, CommandLine)
 {
   const char *argv[]

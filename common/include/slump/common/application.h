@@ -43,6 +43,19 @@ namespace slump
   void parse_parameter_file(dealii::ParameterHandler &prm,
                             const std::string        &file_name);
 
+  /// "FILE:LINE" of the `set` line that gave the entry `path` ("Section/
+  /// Subsection/Entry") its value in the files read by the last
+  /// parse_parameter_file() (includes followed; the last `set` wins, as in
+  /// ParameterHandler), or "" when the entry kept its default. A BadInput
+  /// thrown after parsing whose message starts with such a path ("Output/
+  /// Directory: must not be empty") is reported by run_program() with this
+  /// location in front, like the parse errors.
+  std::string entry_location(const std::string &path);
+
+  /// `message` with "FILE:LINE: " in front when it starts with the path of
+  /// an entry set in the parsed file (the longest such path), else as is.
+  std::string locate_entry_message(const std::string &message);
+
   /// Write all parameters with their defaults and documentation in `format`:
   /// prm, json, xml, markdown (deal.II's ShortPRM without docs for
   /// "short"), or latex.
