@@ -82,17 +82,25 @@ class Report:
         th = self.theory(mu_s=mu)
         hc_eq3, hc_inv = th["critical_height_over_lc"], \
             th["critical_height_over_lc_invariant"]
-        d = self.study("fem_threshold_height")
-        if d:
+        for name, label, note in (
+                ("fem_threshold_height",
+                 "continuum H_c/l_c, vertical line (l_c/R0 = 0.1)",
+                 "bisection on H0"),
+                ("fem_threshold_height_fine",
+                 "continuum H_c/l_c, vertical line, finest level 6",
+                 "mesh convergence of the threshold")):
+            d = self.study(name)
+            if not d:
+                continue
             t = read_csv(os.path.join(d, "thresholds.csv"))
             if t:
                 h, u = float(t[0]["threshold"]), float(t[0]["uncertainty"])
-                self.add("continuum H_c/l_c, vertical line (l_c/R0 = 0.1)",
-                         f"{h / 0.2:.3f} +- {u / 0.2:.3f}",
+                self.add(label, f"{h / 0.2:.3f} +- {u / 0.2:.3f}",
                          f"Eq. 3: {hc_eq3:.3f}; 2-D invariant: {hc_inv:.3f}",
-                         "bisection on H0")
-            self.figure(d, "fig6_continuum_stability_map.png",
-                        "Fig. 6, vertical line: bisection runs")
+                         note)
+            if name == "fem_threshold_height":
+                self.figure(d, "fig6_continuum_stability_map.png",
+                            "Fig. 6, vertical line: bisection runs")
         d = self.study("fem_threshold_cohesion")
         if d:
             t = read_csv(os.path.join(d, "thresholds.csv"))
@@ -126,18 +134,23 @@ class Report:
                          "changes by < ~1e-5 R0 for eta_max >= 100")
             self.figure(d, "fig3_runout_eta_max.png",
                         "Fig. 3: runout against time for several eta_max")
-        d = self.study("fem_rupture_angle")
-        if d:
+        for name, when in (("fem_rupture_angle", "moved over the run"),
+                           ("fem_rupture_angle_early",
+                            "moved by t = 0.25 sqrt(H0/g)")):
+            d = self.study(name)
+            if not d:
+                continue
             for r in read_csv(os.path.join(d, "results.csv")) or []:
                 if r.get("rupture_angle_deg") not in (None, "", "None"):
                     m = float(r["Rheology/Static friction"])
                     lc = r.get("Rheology/Cohesive length over H0")
-                    self.add(f"rupture angle, mu_s = {m}, l_c/H0 = {lc}",
+                    self.add(f"rupture angle, mu_s = {m}, l_c/H0 = {lc} "
+                             f"({when})",
                              f"{float(r['rupture_angle_deg']):.1f} deg",
                              f"Eq. 5: {math.degrees(math.atan(m)) / 2 + 45:.1f}"
                              " deg")
             self.figure(d, "fig5_rupture_angle.png",
-                        "Fig. 5: rupture angle against mu_s")
+                        f"Fig. 5: rupture angle against mu_s ({when})")
         d = self.study("fem_mesh")
         if d and os.path.exists(os.path.join(d, "mesh_table.md")):
             self.sections.append("**Mesh study** (reference case, t = 5)\n\n"
@@ -153,6 +166,14 @@ class Report:
             rows = [r for r in read_csv(os.path.join(d, "results.csv")) or []
                     if r.get("stable") not in (None, "")]
             all_rows += rows
+            own = slump_figures.fit_boundary_slope(
+                [(float(r["bond"]), float(r["H0_over_d"]),
+                  str(r["stable"]).lower() == "true") for r in rows])
+            if own:
+                self.add(f"k, {name} alone",
+                         f"{own['slope']:.3f} +- {own['uncertainty']:.3f}",
+                         "0.45", f"{own['n_runs']} cohesive runs, "
+                         f"{own['misclassified']} misclassified")
             for fig, cap in (("fig9_dY_vs_dX.png", f"Fig. 9 ({name})"),
                              ("fig10_stability_map.png", f"Fig. 10 ({name})"),
                              ("fig12_cohesive_contacts.png",
