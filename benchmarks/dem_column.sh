@@ -52,6 +52,13 @@ print(f"  slump: {s['slump_steps']} steps, {s['slump_mean_sweeps']:.1f} "
       f"sweeps/step, {s['slump_unconverged_steps']} steps at the sweep cap, "
       f"{s['slump_compute_time_s']:.1f} s of detection+solve+update, "
       f"{s['slump_contact_updates_per_s']:.3g} contact updates/s")
+sweeps = s['slump_steps'] * s['slump_mean_sweeps']
+if sweeps > 0:
+    print(f"  {1e6 * s['slump_compute_time_s'] / sweeps:.1f} us per sweep "
+          f"({sweeps / 1e6:.2f} million sweeps): the column at Bond 125 is "
+          f"near its threshold, so the number of sweeps, unlike the time "
+          f"per sweep, changes from one build or machine to the next "
+          f"(doc/dem.md)")
 print(f"  target: release to rest under 60 s on one core")
 PY
 if [ "$2" = "--sweep" ]; then
