@@ -202,9 +202,13 @@ class Report:
                      f"{j['lc_over_d_per_bond']:.4f} +- "
                      f"{fit['uncertainty'] * fac:.4f}",
                      "0.087 +- 0.005" if mu == 0.3 else "")
-        # Rumpf-Richefeu from the measured phi and Z_c at each Bond.
+        # Rumpf-Richefeu from the measured phi and Z_c at each Bond, over
+        # the columns that stand (Eq. 18 is the strength of a packing at
+        # rest; a slumped deposit has lost most of its cohesive bonds).
         by_bond = {}
         for r in all_rows:
+            if str(r.get("stable")).lower() != "true":
+                continue
             try:
                 b, phi, zc = float(r["bond"]), float(r["phi"]), float(r["Zc"])
             except (KeyError, ValueError):
@@ -215,8 +219,9 @@ class Report:
             phi = sum(p for p, _ in by_bond[b]) / len(by_bond[b])
             zc = sum(z for _, z in by_bond[b]) / len(by_bond[b])
             j = self.theory(bridge_mu=0.3, phi=phi, Zc=zc, bond=b)
-            self.add(f"Rumpf-Richefeu at Bond {b:g}: phi, Z_c -> H_c/d per Bond"
-                     " (mu 0.3, Eq. 20); l_c/d per Bond (Eq. 22)",
+            self.add(f"Rumpf-Richefeu at Bond {b:g} (standing columns): phi,"
+                     " Z_c -> H_c/d per Bond (mu 0.3, Eq. 20); l_c/d per Bond"
+                     " (Eq. 22)",
                      f"phi {phi:.3f}, Z_c {zc:.2f} -> "
                      f"{j['rumpf_Hc_over_d_per_bond']:.3f}; "
                      f"{j['rumpf_lc_over_d_per_bond']:.4f}",
