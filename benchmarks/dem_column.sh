@@ -15,7 +15,7 @@
 # prints the wall time of the whole sweep.
 set -e
 here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build-dem}
+build=$(cd "${1:-$here/build-dem}" && pwd) # absolute: the .prm below names files in it
 exe=$build/dem/slump-dem
 out=$build/benchmark_dem_column
 py=/usr/bin/python3
