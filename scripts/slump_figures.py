@@ -29,13 +29,21 @@ def _num(row, key):
         return None
 
 
-def _is_stable(row):
+def is_stable(row):
     v = row.get("stable")
     return v is True or str(v).lower() == "true"
 
 
 def _done(rows):
     return [r for r in rows if "stable" in r]
+
+
+def boundary_points(rows):
+    """(bond, H0/d, stable) of the finished discrete runs among rows, the
+    input of fit_boundary_slope()."""
+    pts = [(_num(r, "bond"), _num(r, "H0_over_d"), is_stable(r))
+           for r in _done(rows)]
+    return [p for p in pts if p[0] is not None and p[1] is not None]
 
 
 # -------------------------------------------------------------------------
@@ -99,7 +107,7 @@ def fig9(out, rows, thresholds=None):
     fig, ax = plt.subplots(figsize=(5, 4))
     for style, keep in ((STABLE, True), (COLLAPSED, False)):
         pts = [(_num(r, "dX"), _num(r, "dY")) for r in _done(rows)
-               if _is_stable(r) == keep]
+               if is_stable(r) == keep]
         pts = [(max(x, 1e-6), max(y, 1e-6)) for x, y in pts
                if x is not None and y is not None]
         if pts:
@@ -116,9 +124,7 @@ def fig9(out, rows, thresholds=None):
 
 def fig10(out, rows, thresholds=None):
     """H0/d against Bond with the fitted boundary (Fig. 10), and Eq. 20."""
-    pts = [(_num(r, "bond"), _num(r, "H0_over_d"), _is_stable(r))
-           for r in _done(rows)]
-    pts = [p for p in pts if p[0] is not None and p[1] is not None]
+    pts = boundary_points(rows)
     fit = fit_boundary_slope(pts)
     fig, ax = plt.subplots(figsize=(5, 4))
     for style, keep in ((STABLE, True), (COLLAPSED, False)):
@@ -174,7 +180,7 @@ def _column_point(row):
     ratio = _num(row, "cohesive_length_over_H0")
     if h is None or ratio is None:
         return None
-    return ratio * h, h, _is_stable(row)
+    return ratio * h, h, is_stable(row)
 
 
 def _time_series(row):

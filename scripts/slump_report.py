@@ -167,8 +167,7 @@ class Report:
                     if r.get("stable") not in (None, "")]
             all_rows += rows
             own = slump_figures.fit_boundary_slope(
-                [(float(r["bond"]), float(r["H0_over_d"]),
-                  str(r["stable"]).lower() == "true") for r in rows])
+                slump_figures.boundary_points(rows))
             if own:
                 self.add(f"k, {name} alone",
                          f"{own['slope']:.3f} +- {own['uncertainty']:.3f}",
@@ -181,9 +180,8 @@ class Report:
                 self.figure(d, fig, cap)
         if not all_rows:
             return None
-        pts = [(float(r["bond"]), float(r["H0_over_d"]),
-                str(r["stable"]).lower() == "true") for r in all_rows]
-        fit = slump_figures.fit_boundary_slope(pts)
+        fit = slump_figures.fit_boundary_slope(
+            slump_figures.boundary_points(all_rows))
         if not fit:
             return None
         self.add("discrete boundary slope k (H_c/d = k Bond)",
@@ -207,7 +205,7 @@ class Report:
         # rest; a slumped deposit has lost most of its cohesive bonds).
         by_bond = {}
         for r in all_rows:
-            if str(r.get("stable")).lower() != "true":
+            if not slump_figures.is_stable(r):
                 continue
             try:
                 b, phi, zc = float(r["bond"]), float(r["phi"]), float(r["Zc"])
@@ -247,7 +245,7 @@ class Report:
                     or []:
                 if r.get("stable") in (None, ""):
                     continue
-                s = str(r["stable"]).lower() == "true"
+                s = slump_figures.is_stable(r)
                 ax.scatter(float(r["bond"]), float(r["H0_over_d"]),
                            facecolors="none",
                            edgecolors="tab:blue" if s else "tab:red",
