@@ -212,11 +212,14 @@ main(int argc, char **argv)
     print(threads == 1 ? "  1 thread" : "  2 threads", f);
   }
 
-  // The NSGS loop alone: single sweeps over a copy of the last step's
-  // problem, each timed; the minimum over many sweeps is the speed of the
-  // loop when the thread actually runs (the machine may be shared).
-  std::printf("NSGS loop alone (minimum over 500 blocks of 10 sweeps, the "
-              "last a Quad check, of the settled problem, %zu contacts):\n",
+  // The NSGS loop alone, on a copy of the last step's problem: the
+  // minimum over 500 blocks of 10 sweeps is the speed of the loop when the
+  // thread actually runs (the machine may be shared); one long solve of
+  // 20,000 sweeps with a Quad check every 2 sweeps (as in the column) is
+  // the speed a run sees, check sweeps and the machine's noise included.
+  std::printf("NSGS loop alone, settled problem, %zu contacts: minimum over "
+              "500 blocks of 10 sweeps (the last a Quad check) | mean over "
+              "one solve of 20,000 sweeps, check every 2 (as the column):\n",
               sim.contacts().size());
   for (const bool simd : {false, true})
     for (const unsigned threads : {1u, 2u})
@@ -241,15 +244,33 @@ main(int argc, char **argv)
               .count();
         best = std::min(best, t / 10.);
       }
+      const double worker_share = 100. * double(solver.worker_blocks()) / 5000.;
+      const auto   long_solve   = [&](const unsigned check_interval)
+      {
+        SolverParameters p = one;
+        p.max_sweeps       = 20000;
+        p.check_interval   = check_interval;
+        const auto t0      = std::chrono::steady_clock::now();
+        solver.solve(c, v, p, rng);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                             - t0)
+                 .count()
+               / p.max_sweeps;
+      };
+      const double mean = long_solve(2), mean_10 = long_solve(10);
       std::printf("  %-7s kernel, %u thread%s: %.1f us per sweep, %.3g "
-                  "contact updates/s (second thread swept block 1 in %.0f%% "
-                  "of the sweeps)\n",
+                  "contact updates/s | %.1f us per sweep, %.3g updates/s "
+                  "(check every 10: %.1f us; second thread swept block 1 in "
+                  "%.0f%% of the short blocks)\n",
                   simd ? "AVX-512" : "scalar",
                   threads,
                   threads > 1 ? "s" : " ",
                   1e6 * best,
                   c.size() / best,
-                  100. * double(solver.worker_blocks()) / 5000.);
+                  1e6 * mean,
+                  c.size() / mean,
+                  1e6 * mean_10,
+                  worker_share);
     }
   enable_simd(true);
   return 0;

@@ -227,6 +227,7 @@ namespace slump::dem
 
     template <bool check>
     void sweep_block(ContactSet                  &c,
+                     PackedContacts              *packed,
                      SlotVelocities              &v,
                      const std::vector<unsigned> &order,
                      const double                 omega,
@@ -237,32 +238,22 @@ namespace slump::dem
       {
         const Segment &seg = c.segments[s];
         // The overflow colour (63) may hold dependent updates: scalar.
-        if (simd_available() && seg.colour < 63)
+        if (packed && seg.colour < 63)
         {
-          if (relax)
-            sweep_range_simd<check, true>(c,
-                                          v.data(),
-                                          seg.begin,
-                                          seg.end,
-                                          omega,
-                                          q.n_active,
-                                          q.dv2,
-                                          q.dv2rr,
-                                          q.wr2,
-                                          q.wrr,
-                                          q.dvr);
-          else
-            sweep_range_simd<check, false>(c,
-                                           v.data(),
-                                           seg.begin,
-                                           seg.end,
-                                           omega,
-                                           q.n_active,
-                                           q.dv2,
-                                           q.dv2rr,
-                                           q.wr2,
-                                           q.wrr,
-                                           q.dvr);
+          const auto kernel = relax ? sweep_blocks_simd<check, true>
+                                    : sweep_blocks_simd<check, false>;
+          kernel(packed->data(),
+                 packed->first(s),
+                 packed->end(s),
+                 v.data(),
+                 omega,
+                 c.shifted_cone,
+                 q.n_active,
+                 q.dv2,
+                 q.dv2rr,
+                 q.wr2,
+                 q.wrr,
+                 q.dvr);
         }
         else if (relax)
           sweep_range<check, true>(c, v.data(), seg.begin, seg.end, omega, q);
@@ -290,6 +281,7 @@ namespace slump::dem
     std::atomic<bool>          sleeping{false}, stop{false};
     // The task of the current generation.
     ContactSet                  *contacts = nullptr;
+    PackedContacts              *packed   = nullptr;
     SlotVelocities              *v        = nullptr;
     const std::vector<unsigned> *order    = nullptr;
     double                       omega    = 1.;
@@ -333,9 +325,9 @@ namespace slump::dem
           continue; // the caller took it
         sums = QuadSums();
         if (check)
-          sweep_block<true>(*contacts, *v, *order, omega, sums);
+          sweep_block<true>(*contacts, packed, *v, *order, omega, sums);
         else
-          sweep_block<false>(*contacts, *v, *order, omega, sums);
+          sweep_block<false>(*contacts, packed, *v, *order, omega, sums);
         swept.fetch_add(1, std::memory_order_relaxed);
         done.store(seen, std::memory_order_release);
       }
@@ -407,6 +399,23 @@ namespace slump::dem
       for (std::size_t k = o.size(); k > 1; --k)
         std::swap(o[k - 1], o[rng.below(k)]);
 
+    // The AVX-512 kernel sweeps a packed copy of the contacts, whose idle
+    // lanes point at three extra slots at rest with zero inverse mass (one
+    // per block, so that two threads never write the same slot).
+    const std::size_t n_slots = v.size();
+    PackedContacts   *pc      = nullptr;
+    if (simd_available())
+    {
+      if (!packed)
+        packed = std::make_unique<PackedContacts>();
+      pc = packed.get();
+      v.resize(n_slots + 3, BodySlot{0., 0., 0., 0.});
+      const std::uint32_t idle[3] = {std::uint32_t(n_slots),
+                                     std::uint32_t(n_slots + 1),
+                                     std::uint32_t(n_slots + 2)};
+      pc->pack(c, idle);
+    }
+
     const bool two_threads = p.threads == 2 && !order[1].empty();
     if (two_threads && !workers)
       workers = std::make_unique<Workers>();
@@ -420,6 +429,7 @@ namespace slump::dem
       if (two_threads)
       {
         workers->contacts = &c;
+        workers->packed   = pc;
         workers->v        = &v;
         workers->order    = &order[1];
         workers->omega    = p.relaxation;
@@ -436,9 +446,9 @@ namespace slump::dem
           continue;
         }
         if (check)
-          sweep_block<true>(c, v, order[block], p.relaxation, q[block]);
+          sweep_block<true>(c, pc, v, order[block], p.relaxation, q[block]);
         else
-          sweep_block<false>(c, v, order[block], p.relaxation, q[block]);
+          sweep_block<false>(c, pc, v, order[block], p.relaxation, q[block]);
       }
       result.sweeps = sweep;
       if (!check)
@@ -464,6 +474,11 @@ namespace slump::dem
         result.converged = true;
         break;
       }
+    }
+    if (pc)
+    {
+      pc->unpack_impulses(c);
+      v.resize(n_slots);
     }
     result.updates = std::uint64_t(result.sweeps) * c.size();
     return result;

@@ -228,10 +228,14 @@ TEST(DemRng, ReproducibleStream)
 }
 
 // The AVX-512 kernel (where the processor has it) and the scalar kernel
-// sweep the same problem to the same impulses: the arithmetic is the same
-// per contact, only the compiler's contraction of a*b+c into fused
-// multiply-adds may differ, so after 50 sweeps they agree to 1e-9 of the
-// largest impulse (a wrong lane, index or store would give O(1) errors).
+// sweep the same problem to the same impulses, velocities and Quad
+// residual, with and without over-relaxation, on one and two threads: the
+// arithmetic is the same per contact, only the compiler's contraction of
+// a*b+c into fused multiply-adds and the order of the Quad sums may differ,
+// so after 50 sweeps they agree to 1e-9 of the largest value (a wrong lane,
+// index, idle lane or store would give O(1) errors). The AVX-512 kernel
+// sweeps a packed copy with idle lanes in extra body slots: the slot
+// velocities come back with their original size.
 TEST(DemNsgs, SimdAndScalarKernelsAgree)
 {
   Rng               rng(3);
@@ -247,30 +251,52 @@ TEST(DemNsgs, SimdAndScalarKernelsAgree)
   enable_simd(true);
   if (!simd_available())
     GTEST_SKIP() << "no AVX-512 here: only the scalar kernel exists";
-  ContactSet results[2];
-  for (int simd = 0; simd < 2; ++simd)
-  {
-    enable_simd(simd == 1);
-    ContactSet       c = sim.contacts();
-    SlotVelocities   v = sim.slot_velocities();
-    NsgsSolver       solver;
-    SolverParameters fixed;
-    fixed.max_sweeps = 50;
-    fixed.tolerance  = 1e-300;
-    Rng order(5);
-    solver.solve(c, v, fixed, order);
-    results[simd] = c;
-  }
-  enable_simd(true);
-  double largest = 0.;
-  for (double x : results[0].r_n)
-    largest = std::max(largest, std::abs(x));
-  ASSERT_GT(largest, 0.);
-  for (std::size_t k = 0; k < results[0].size(); ++k)
-  {
-    EXPECT_NEAR(results[0].r_n[k], results[1].r_n[k], 1e-9 * largest);
-    EXPECT_NEAR(results[0].r_t[k], results[1].r_t[k], 1e-9 * largest);
-  }
+  for (const double relaxation : {1., 1.3})
+    for (const unsigned threads : {1u, 2u})
+    {
+      ContactSet      results[2];
+      SlotVelocities  velocities[2];
+      SolveStatistics statistics[2];
+      for (int simd = 0; simd < 2; ++simd)
+      {
+        enable_simd(simd == 1);
+        ContactSet       c = sim.contacts();
+        SlotVelocities   v = sim.slot_velocities();
+        NsgsSolver       solver;
+        SolverParameters fixed;
+        fixed.max_sweeps = 50;
+        fixed.tolerance  = 1e-300;
+        fixed.relaxation = relaxation;
+        fixed.threads    = threads;
+        Rng order(5);
+        statistics[simd] = solver.solve(c, v, fixed, order);
+        ASSERT_EQ(v.size(), sim.slot_velocities().size());
+        results[simd]    = c;
+        velocities[simd] = v;
+      }
+      enable_simd(true);
+      double largest = 0., fastest = 0.;
+      for (double x : results[0].r_n)
+        largest = std::max(largest, std::abs(x));
+      for (const BodySlot &b : velocities[0])
+        fastest = std::max({fastest, std::abs(b.vx), std::abs(b.vy)});
+      ASSERT_GT(largest, 0.);
+      for (std::size_t k = 0; k < results[0].size(); ++k)
+      {
+        EXPECT_NEAR(results[0].r_n[k], results[1].r_n[k], 1e-9 * largest);
+        EXPECT_NEAR(results[0].r_t[k], results[1].r_t[k], 1e-9 * largest);
+      }
+      for (std::size_t b = 0; b < velocities[0].size(); ++b)
+      {
+        EXPECT_NEAR(velocities[0][b].vx, velocities[1][b].vx, 1e-9 * fastest);
+        EXPECT_NEAR(velocities[0][b].vy, velocities[1][b].vy, 1e-9 * fastest);
+      }
+      EXPECT_GT(statistics[0].residual, 0.);
+      EXPECT_NEAR(statistics[0].residual,
+                  statistics[1].residual,
+                  1e-6 * statistics[0].residual)
+        << "relaxation " << relaxation << ", " << threads << " threads";
+    }
 }
 
 // Cohesion only for the contacts present when it is switched on: a disk

@@ -120,6 +120,8 @@ namespace slump::dem
 
   using SlotVelocities = std::vector<BodySlot>;
 
+  class PackedContacts;
+
   struct SolverParameters
   {
     double   tolerance      = 1.666e-4; // Quad tolerance
@@ -165,5 +167,7 @@ namespace slump::dem
   private:
     struct Workers;
     std::unique_ptr<Workers> workers;
+    // The step's contacts packed for the AVX-512 kernel (nsgs_simd.h).
+    std::unique_ptr<PackedContacts> packed;
   };
 } // namespace slump::dem
