@@ -225,9 +225,15 @@ namespace slump::dem
       }
     }
 
+    // One block of the sweep, colour by colour in the step's order: with
+    // the packed copy (packed != nullptr) through the packed kernel, else
+    // with the AVX-512 kernel on the ContactSet in place (simd) for the
+    // whole groups of eight and the scalar kernel for the rest; the
+    // overflow colour (63) may hold dependent updates and is always scalar.
     template <bool check>
     void sweep_block(ContactSet                  &c,
                      PackedContacts              *packed,
+                     const bool                   simd,
                      SlotVelocities              &v,
                      const std::vector<unsigned> &order,
                      const double                 omega,
@@ -236,8 +242,8 @@ namespace slump::dem
       const bool relax = omega != 1.;
       for (const unsigned s : order)
       {
-        const Segment &seg = c.segments[s];
-        // The overflow colour (63) may hold dependent updates: scalar.
+        const Segment &seg   = c.segments[s];
+        unsigned       begin = seg.begin;
         if (packed && seg.colour < 63)
         {
           const auto kernel = relax ? sweep_blocks_simd<check, true>
@@ -254,11 +260,29 @@ namespace slump::dem
                  q.wr2,
                  q.wrr,
                  q.dvr);
+          continue;
         }
-        else if (relax)
-          sweep_range<check, true>(c, v.data(), seg.begin, seg.end, omega, q);
+        if (simd && seg.colour < 63)
+        {
+          const auto kernel = relax ? sweep_range_simd<check, true>
+                                    : sweep_range_simd<check, false>;
+          kernel(c,
+                 v.data(),
+                 seg.begin,
+                 seg.end,
+                 omega,
+                 q.n_active,
+                 q.dv2,
+                 q.dv2rr,
+                 q.wr2,
+                 q.wrr,
+                 q.dvr);
+          begin += (seg.end - seg.begin) / 8 * 8;
+        }
+        if (relax)
+          sweep_range<check, true>(c, v.data(), begin, seg.end, omega, q);
         else
-          sweep_range<check, false>(c, v.data(), seg.begin, seg.end, omega, q);
+          sweep_range<check, false>(c, v.data(), begin, seg.end, omega, q);
       }
     }
   } // namespace
@@ -282,6 +306,7 @@ namespace slump::dem
     // The task of the current generation.
     ContactSet                  *contacts = nullptr;
     PackedContacts              *packed   = nullptr;
+    bool                         simd     = false;
     SlotVelocities              *v        = nullptr;
     const std::vector<unsigned> *order    = nullptr;
     double                       omega    = 1.;
@@ -325,9 +350,9 @@ namespace slump::dem
           continue; // the caller took it
         sums = QuadSums();
         if (check)
-          sweep_block<true>(*contacts, packed, *v, *order, omega, sums);
+          sweep_block<true>(*contacts, packed, simd, *v, *order, omega, sums);
         else
-          sweep_block<false>(*contacts, packed, *v, *order, omega, sums);
+          sweep_block<false>(*contacts, packed, simd, *v, *order, omega, sums);
         swept.fetch_add(1, std::memory_order_relaxed);
         done.store(seen, std::memory_order_release);
       }
@@ -399,12 +424,16 @@ namespace slump::dem
       for (std::size_t k = o.size(); k > 1; --k)
         std::swap(o[k - 1], o[rng.below(k)]);
 
-    // The AVX-512 kernel sweeps a packed copy of the contacts, whose idle
-    // lanes point at three extra slots at rest with zero inverse mass (one
-    // per block, so that two threads never write the same slot).
+    // The AVX-512 kernel sweeps the contacts in place until the first
+    // check; a step that has not converged by then (a dense flow, hundreds
+    // of sweeps) goes on with a packed copy of the contacts (nsgs_simd.h),
+    // whose idle lanes point at three extra slots at rest with zero inverse
+    // mass (one per block, so that two threads never write the same slot).
+    // A settled packing (2 sweeps per step) thus does not pay for the copy.
+    const bool        simd    = simd_available();
     const std::size_t n_slots = v.size();
     PackedContacts   *pc      = nullptr;
-    if (simd_available())
+    const auto        pack    = [&]
     {
       if (!packed)
         packed = std::make_unique<PackedContacts>();
@@ -414,7 +443,7 @@ namespace slump::dem
                                      std::uint32_t(n_slots + 1),
                                      std::uint32_t(n_slots + 2)};
       pc->pack(c, idle);
-    }
+    };
 
     const bool two_threads = p.threads == 2 && !order[1].empty();
     if (two_threads && !workers)
@@ -430,6 +459,7 @@ namespace slump::dem
       {
         workers->contacts = &c;
         workers->packed   = pc;
+        workers->simd     = simd;
         workers->v        = &v;
         workers->order    = &order[1];
         workers->omega    = p.relaxation;
@@ -446,9 +476,11 @@ namespace slump::dem
           continue;
         }
         if (check)
-          sweep_block<true>(c, pc, v, order[block], p.relaxation, q[block]);
+          sweep_block<true>(
+            c, pc, simd, v, order[block], p.relaxation, q[block]);
         else
-          sweep_block<false>(c, pc, v, order[block], p.relaxation, q[block]);
+          sweep_block<false>(
+            c, pc, simd, v, order[block], p.relaxation, q[block]);
       }
       result.sweeps = sweep;
       if (!check)
@@ -474,6 +506,8 @@ namespace slump::dem
         result.converged = true;
         break;
       }
+      if (simd && !pc && sweep < p.max_sweeps)
+        pack();
     }
     if (pc)
     {

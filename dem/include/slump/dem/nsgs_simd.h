@@ -83,6 +83,23 @@ namespace slump::dem
     std::vector<std::uint32_t> lane_contact;   // contact of a lane, or idle
   };
 
+  /// Sweep the contacts [begin, begin + 8 m) of one colour of c in place
+  /// (the m whole groups of eight; the caller sweeps the rest), the bodies'
+  /// slots at body; adds the Quad sums of a check sweep to the six
+  /// accumulators. Used before the packed copy pays (see NsgsSolver).
+  template <bool check, bool relax>
+  void sweep_range_simd(ContactSet &c,
+                        BodySlot   *body,
+                        unsigned    begin,
+                        unsigned    end,
+                        double      omega,
+                        double     &n_active,
+                        double     &dv2,
+                        double     &dv2rr,
+                        double     &wr2,
+                        double     &wrr,
+                        double     &dvr);
+
   /// Sweep the blocks [first, end) of one colour, the bodies' slots at body;
   /// adds the Quad sums of a check sweep to the six accumulators.
   template <bool check, bool relax>
