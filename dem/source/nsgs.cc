@@ -110,21 +110,6 @@ namespace slump::dem
 
   namespace
   {
-    // Sums of the Quad criterion over a check sweep.
-    struct QuadSums
-    {
-      double n_active = 0., dv2 = 0., dv2rr = 0., wr2 = 0., wrr = 0., dvr = 0.;
-      void   add(const QuadSums &o)
-      {
-        n_active += o.n_active;
-        dv2 += o.dv2;
-        dv2rr += o.dv2rr;
-        wr2 += o.wr2;
-        wrr += o.wrr;
-        dvr += o.dvr;
-      }
-    };
-
     // max(x, 0) without a branch: whether a contact is open or closed is
     // data-dependent and unpredictable, and a branch would mispredict often
     // (GCC compiles std::max(0., x) to one).
@@ -254,29 +239,14 @@ namespace slump::dem
                  v.data(),
                  omega,
                  c.shifted_cone,
-                 q.n_active,
-                 q.dv2,
-                 q.dv2rr,
-                 q.wr2,
-                 q.wrr,
-                 q.dvr);
+                 q);
           continue;
         }
         if (simd && seg.colour < 63)
         {
           const auto kernel = relax ? sweep_range_simd<check, true>
                                     : sweep_range_simd<check, false>;
-          kernel(c,
-                 v.data(),
-                 seg.begin,
-                 seg.end,
-                 omega,
-                 q.n_active,
-                 q.dv2,
-                 q.dv2rr,
-                 q.wr2,
-                 q.wrr,
-                 q.dvr);
+          kernel(c, v.data(), seg.begin, seg.end, omega, q);
           begin += (seg.end - seg.begin) / 8 * 8;
         }
         if (relax)

@@ -211,19 +211,14 @@ namespace slump::dem
     struct QuadLanes
     {
       __m512d n_active, dv2, dv2rr, wr2, wrr, dvr;
-      void    reduce_into(double &a,
-                          double &b,
-                          double &c,
-                          double &d,
-                          double &e,
-                          double &f) const
+      void    reduce_into(QuadSums &s) const
       {
-        a += _mm512_reduce_add_pd(n_active);
-        b += _mm512_reduce_add_pd(dv2);
-        c += _mm512_reduce_add_pd(dv2rr);
-        d += _mm512_reduce_add_pd(wr2);
-        e += _mm512_reduce_add_pd(wrr);
-        f += _mm512_reduce_add_pd(dvr);
+        s.n_active += _mm512_reduce_add_pd(n_active);
+        s.dv2 += _mm512_reduce_add_pd(dv2);
+        s.dv2rr += _mm512_reduce_add_pd(dv2rr);
+        s.wr2 += _mm512_reduce_add_pd(wr2);
+        s.wrr += _mm512_reduce_add_pd(wrr);
+        s.dvr += _mm512_reduce_add_pd(dvr);
       }
     };
 
@@ -343,12 +338,7 @@ namespace slump::dem
                          BodySlot      *body,
                          const double   omega,
                          const bool     shifted_cone,
-                         double        &n_active,
-                         double        &dv2,
-                         double        &dv2rr,
-                         double        &wr2,
-                         double        &wrr,
-                         double        &dvr)
+                         QuadSums      &sums)
   {
     static_assert(sizeof(BodySlot) == 4 * sizeof(double));
     static_assert(sizeof(PackedBlock) == 64 * 16);
@@ -380,7 +370,7 @@ namespace slump::dem
                                        vom,
                                        q);
     if (check)
-      q.reduce_into(n_active, dv2, dv2rr, wr2, wrr, dvr);
+      q.reduce_into(sums);
   }
 
   template <bool check, bool relax>
@@ -389,12 +379,7 @@ namespace slump::dem
                         const unsigned begin,
                         const unsigned end,
                         const double   omega,
-                        double        &n_active,
-                        double        &dv2,
-                        double        &dv2rr,
-                        double        &wr2,
-                        double        &wrr,
-                        double        &dvr)
+                        QuadSums      &sums)
   {
     double *const base  = &body[0].vx;
     const __m512d vcone = _mm512_set1_pd(c.shifted_cone ? 1. : 0.);
@@ -443,7 +428,7 @@ namespace slump::dem
                                        vom,
                                        q);
     if (check)
-      q.reduce_into(n_active, dv2, dv2rr, wr2, wrr, dvr);
+      q.reduce_into(sums);
   }
 #else
   template <bool check, bool relax>
@@ -453,12 +438,7 @@ namespace slump::dem
                          BodySlot *,
                          double,
                          bool,
-                         double &,
-                         double &,
-                         double &,
-                         double &,
-                         double &,
-                         double &)
+                         QuadSums &)
   {
   }
   template <bool check, bool relax>
@@ -467,41 +447,17 @@ namespace slump::dem
                         unsigned,
                         unsigned,
                         double,
-                        double &,
-                        double &,
-                        double &,
-                        double &,
-                        double &,
-                        double &)
+                        QuadSums &)
   {
   }
 #endif
 
   // Both kernels (AVX-512 and the empty fallbacks) are instantiated here.
-#define SLUMP_DEM_INSTANTIATE(check, relax)                    \
-  template void sweep_blocks_simd<check, relax>(PackedBlock *, \
-                                                unsigned,      \
-                                                unsigned,      \
-                                                BodySlot *,    \
-                                                double,        \
-                                                bool,          \
-                                                double &,      \
-                                                double &,      \
-                                                double &,      \
-                                                double &,      \
-                                                double &,      \
-                                                double &);     \
-  template void sweep_range_simd<check, relax>(ContactSet &,   \
-                                               BodySlot *,     \
-                                               unsigned,       \
-                                               unsigned,       \
-                                               double,         \
-                                               double &,       \
-                                               double &,       \
-                                               double &,       \
-                                               double &,       \
-                                               double &,       \
-                                               double &);
+#define SLUMP_DEM_INSTANTIATE(check, relax)                                   \
+  template void sweep_blocks_simd<check, relax>(                              \
+    PackedBlock *, unsigned, unsigned, BodySlot *, double, bool, QuadSums &); \
+  template void sweep_range_simd<check, relax>(                               \
+    ContactSet &, BodySlot *, unsigned, unsigned, double, QuadSums &);
   SLUMP_DEM_INSTANTIATE(false, false)
   SLUMP_DEM_INSTANTIATE(false, true)
   SLUMP_DEM_INSTANTIATE(true, false)

@@ -2,7 +2,11 @@
 
 // The NSGS kernel vectorised over eight contacts of one colour with AVX-512.
 //
-// The kernel works on a packed copy of the step's contacts: blocks of eight
+// Two layouts share one eight-contact update (update_eight): the ContactSet
+// in place (sweep_range_simd: fourteen arrays, the last 1-7 contacts of a
+// colour left to the scalar kernel), used until the first convergence
+// check of a step, and, for a step that has not converged by then, a
+// packed copy of the step's contacts (sweep_blocks_simd): blocks of eight
 // (one lane per contact), each block holding all the fields of its eight
 // contacts side by side (PackedBlock, 1 kB), so that the loop needs a
 // single pointer, every field is one aligned 512-bit load at a fixed
@@ -35,6 +39,22 @@ namespace slump::dem
   /// Use the AVX-512 kernel where available (true, the default) or always
   /// the scalar one (false; for benchmarks and tests).
   void enable_simd(bool on);
+
+  /// Sums of the Quad criterion over a check sweep (nsgs.h), one set per
+  /// block of the sweep.
+  struct QuadSums
+  {
+    double n_active = 0., dv2 = 0., dv2rr = 0., wr2 = 0., wrr = 0., dvr = 0.;
+    void   add(const QuadSums &o)
+    {
+      n_active += o.n_active;
+      dv2 += o.dv2;
+      dv2rr += o.dv2rr;
+      wr2 += o.wr2;
+      wrr += o.wrr;
+      dvr += o.dvr;
+    }
+  };
 
   /// Eight contacts, one lane each, every field of ContactSet the kernel
   /// reads (see ContactSet for their meaning). at_i, at_j: the offsets of
@@ -85,23 +105,18 @@ namespace slump::dem
 
   /// Sweep the contacts [begin, begin + 8 m) of one colour of c in place
   /// (the m whole groups of eight; the caller sweeps the rest), the bodies'
-  /// slots at body; adds the Quad sums of a check sweep to the six
-  /// accumulators. Used before the packed copy pays (see NsgsSolver).
+  /// slots at body; adds the Quad sums of a check sweep to sums. Used before
+  /// the packed copy pays (see NsgsSolver).
   template <bool check, bool relax>
   void sweep_range_simd(ContactSet &c,
                         BodySlot   *body,
                         unsigned    begin,
                         unsigned    end,
                         double      omega,
-                        double     &n_active,
-                        double     &dv2,
-                        double     &dv2rr,
-                        double     &wr2,
-                        double     &wrr,
-                        double     &dvr);
+                        QuadSums   &sums);
 
   /// Sweep the blocks [first, end) of one colour, the bodies' slots at body;
-  /// adds the Quad sums of a check sweep to the six accumulators.
+  /// adds the Quad sums of a check sweep to sums.
   template <bool check, bool relax>
   void sweep_blocks_simd(PackedBlock *blocks,
                          unsigned     first,
@@ -109,10 +124,5 @@ namespace slump::dem
                          BodySlot    *body,
                          double       omega,
                          bool         shifted_cone,
-                         double      &n_active,
-                         double      &dv2,
-                         double      &dv2rr,
-                         double      &wr2,
-                         double      &wrr,
-                         double      &dvr);
+                         QuadSums    &sums);
 } // namespace slump::dem
