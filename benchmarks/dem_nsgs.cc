@@ -191,8 +191,10 @@ main(int argc, char **argv)
   if (!packing.empty() && !read)
     sim.write_checkpoint(packing);
 
-  std::printf("Settled packing, default solver (Quad %.4g, check every %u):\n",
+  std::printf("Settled packing, default solver (Quad %.4g, first check after "
+              "%u sweeps, then every %u):\n",
               p.solver.tolerance,
+              p.solver.first_check,
               p.solver.check_interval);
   for (unsigned threads : {1u, 2u})
   {
@@ -230,6 +232,7 @@ main(int argc, char **argv)
       NsgsSolver       solver;
       SolverParameters one;
       one.max_sweeps     = 10;
+      one.first_check    = 10;
       one.check_interval = 10;
       one.threads        = threads;
       one.tolerance      = 1e-300;
@@ -249,6 +252,7 @@ main(int argc, char **argv)
       {
         SolverParameters p = one;
         p.max_sweeps       = 20000;
+        p.first_check      = 2;
         p.check_interval   = check_interval;
         const auto t0      = std::chrono::steady_clock::now();
         solver.solve(c, v, p, rng);

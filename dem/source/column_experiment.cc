@@ -538,6 +538,7 @@ namespace slump::dem
             {"Detection/Rough list interval", double(p.rough_interval)},
             {"Solver/Tolerance", p.solver.tolerance},
             {"Solver/Maximum sweeps", double(p.solver.max_sweeps)},
+            {"Solver/First check", double(p.solver.first_check)},
             {"Solver/Check interval", double(p.solver.check_interval)},
             {"Solver/Relaxation", p.solver.relaxation},
             {"Column/Rest criterion", c.rest_criterion},

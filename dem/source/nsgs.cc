@@ -24,6 +24,10 @@ namespace slump::dem
             "Solver/Maximum sweeps",
             max_sweeps,
             "must be >= 1");
+    require(first_check >= 1,
+            "Solver/First check",
+            first_check,
+            "must be >= 1");
     require(check_interval >= 1,
             "Solver/Check interval",
             check_interval,
@@ -423,8 +427,11 @@ namespace slump::dem
     result.converged = false;
     for (unsigned sweep = 1; sweep <= p.max_sweeps; ++sweep)
     {
-      const bool check = sweep % p.check_interval == 0 || sweep == p.max_sweeps;
-      QuadSums   q[3];
+      const bool check
+        = sweep == p.max_sweeps
+          || (sweep >= p.first_check
+              && (sweep - p.first_check) % p.check_interval == 0);
+      QuadSums q[3];
       if (two_threads)
       {
         workers->contacts = &c;

@@ -109,10 +109,20 @@ namespace slump::dem
                       std::to_string(s.solver.max_sweeps),
                       Integer(1),
                       "Maximum NSGS sweeps per step.");
+    prm.declare_entry("First check",
+                      std::to_string(s.solver.first_check),
+                      Integer(1),
+                      "Sweep of a step's first convergence check (a settled "
+                      "packing converges at the second sweep).");
     prm.declare_entry("Check interval",
                       std::to_string(s.solver.check_interval),
                       Integer(1),
-                      "Sweeps between two convergence checks.");
+                      "Sweeps between two convergence checks after the "
+                      "first. A check sweep costs about 1.2 plain sweeps, "
+                      "and a step that has not converged at its first "
+                      "check (dense flow) needs hundreds; a step stops at "
+                      "the first check that passes, so it converges at "
+                      "least as far as with checks at every sweep.");
     prm.declare_entry("Relaxation",
                       "1",
                       Double(),
@@ -259,6 +269,7 @@ namespace slump::dem
     prm.enter_subsection("Solver");
     s.solver.tolerance      = prm.get_double("Tolerance");
     s.solver.max_sweeps     = prm.get_integer("Maximum sweeps");
+    s.solver.first_check    = prm.get_integer("First check");
     s.solver.check_interval = prm.get_integer("Check interval");
     s.solver.relaxation     = prm.get_double("Relaxation");
     s.solver.threads        = prm.get_integer("Threads");

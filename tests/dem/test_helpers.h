@@ -17,6 +17,7 @@ namespace slump::dem::testing
     p.law.normal_law        = law;
     p.solver.tolerance      = 1e-12;
     p.solver.max_sweeps     = 10000;
+    p.solver.first_check    = 1;
     p.solver.check_interval = 1;
     return p;
   }

@@ -17,10 +17,11 @@
 // no disk) and the interface follows: two barriers per sweep, and the same
 // result bit for bit as one thread.
 //
-// Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep every
-// check_interval sweeps. With dV = W (r - r') the change of local velocity
-// over the check sweep and rbar = (r + r') / 2, over the N active contacts
-// (rbar != 0):
+// Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
+// first_check sweeps and then every check_interval sweeps (a check sweep
+// costs 1.2 plain ones, and a dense step needs hundreds). With dV = W (r - r')
+// the change of local velocity over the check sweep and rbar = (r + r') / 2,
+// over the N active contacts (rbar != 0):
 //   QuadDV   = sqrt(<|dV|^2>) / sqrt(<|W rbar|^2>),
 //   QuadDVR  = sqrt(<|dV|^2 |rbar|^2>) / <rbar.W rbar>,
 //   MeanDVoR = |sum rbar.dV| / sum rbar.W rbar,
@@ -124,9 +125,12 @@ namespace slump::dem
 
   struct SolverParameters
   {
-    double   tolerance      = 1.666e-4; // Quad tolerance
-    unsigned max_sweeps     = 1000;
-    unsigned check_interval = 2; // sweeps between convergence checks
+    double   tolerance  = 1.666e-4; // Quad tolerance
+    unsigned max_sweeps = 1000;
+    // The first convergence check after first_check sweeps (a settled
+    // packing converges there), then one every check_interval sweeps.
+    unsigned first_check    = 2;
+    unsigned check_interval = 10;
     double   relaxation     = 1.;
     unsigned threads        = 1; // 1 or 2
 
