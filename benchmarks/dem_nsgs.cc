@@ -217,12 +217,14 @@ main(int argc, char **argv)
   // The NSGS loop alone, on a copy of the last step's problem: the
   // minimum over 500 blocks of 10 sweeps is the speed of the loop when the
   // thread actually runs (the machine may be shared); one long solve of
-  // 20,000 sweeps with a Quad check every 2 sweeps (as in the column) is
-  // the speed a run sees, check sweeps and the machine's noise included.
-  std::printf("NSGS loop alone, settled problem, %zu contacts: minimum over "
-              "500 blocks of 10 sweeps (the last a Quad check) | mean over "
-              "one solve of 20,000 sweeps, check every 2 (as the column):\n",
-              sim.contacts().size());
+  // 20,000 sweeps, with a Quad check every 2 sweeps and then every 10 (the
+  // default after the first check), is the speed a run sees, check sweeps
+  // and the machine's noise included.
+  std::printf(
+    "NSGS loop alone, settled problem, %zu contacts: minimum over "
+    "500 blocks of 10 sweeps (the last a Quad check) | mean over "
+    "one solve of 20,000 sweeps, check every 2 (every 10, the default):\n",
+    sim.contacts().size());
   for (const bool simd : {false, true})
     for (const unsigned threads : {1u, 2u})
     {
@@ -264,7 +266,7 @@ main(int argc, char **argv)
       const double mean = long_solve(2), mean_10 = long_solve(10);
       std::printf("  %-7s kernel, %u thread%s: %.1f us per sweep, %.3g "
                   "contact updates/s | %.1f us per sweep, %.3g updates/s "
-                  "(check every 10: %.1f us; second thread swept block 1 in "
+                  "(every 10: %.1f us; second thread swept block 1 in "
                   "%.0f%% of the short blocks)\n",
                   simd ? "AVX-512" : "scalar",
                   threads,
