@@ -1,15 +1,19 @@
-# common: the mu(I) rheology, the stability theory (Mohr-Coulomb wedge,
-# Rumpf-Richefeu, the discrete-continuum bridge) and the run I/O shared by
-# both solvers.
+# common: the mu(I) rheology, the stability theory (Mohr-Coulomb wedge, log
+# spiral, Davis's reduced strength, rupture angles, Rumpf-Richefeu, the
+# discrete-continuum bridge) and the run I/O shared by both solvers.
 add_library(slump_common
   source/application.cc
   source/checks.cc
   source/column_stability.cc
   source/discrete_bridge.cc
+  source/log_spiral_mechanism.cc
   source/mu_i_rheology.cc
+  source/non_associated_strength.cc
   source/run_io.cc
+  source/rupture_angles.cc
   source/summary_json.cc
   source/theory_report.cc
+  source/threshold_lines.cc
 )
 target_include_directories(slump_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -196,6 +196,24 @@ namespace slump
     return high;
   }
 
+  double critical_height_of_half_column(const MohrCoulombMaterial &m, double W)
+  {
+    require_positive("column half width", W);
+    const double alpha_star = m.rupture_angle();
+    const double c          = m.cohesion_length;
+    if (m.critical_height() / std::tan(alpha_star) <= W)
+      return m.critical_height();
+    if (W <= 2. * c * (1. + 1e-12))
+      return std::numeric_limits<double>::infinity();
+    // Width of the critical wedge at angle alpha:
+    // 2 c cos(phi) / (sin(alpha) sin(alpha - phi)), and
+    // 2 sin(alpha) sin(alpha - phi) = cos(phi) - cos(2 alpha - phi).
+    const double cos_2a
+      = std::cos(m.friction_angle) - 4. * c * std::cos(m.friction_angle) / W;
+    const double alpha_w = 0.5 * (m.friction_angle + std::acos(cos_2a));
+    return m.wedge_height(alpha_w);
+  }
+
   double full_wedge_width(const MohrCoulombMaterial &m,
                           double                     relative_tolerance)
   {

@@ -1,8 +1,12 @@
 add_executable(test_common
   test_mu_i_rheology.cc
   test_column_stability.cc
+  test_log_spiral_mechanism.cc
   test_discrete_bridge.cc
+  test_non_associated_strength.cc
+  test_rupture_angles.cc
   test_run_io.cc
+  test_threshold_lines.cc
 )
 target_link_libraries(test_common slump_common GTest::gtest_main)
 slump_setup_target(test_common)

@@ -116,6 +116,33 @@ TEST(ColumnStability, NarrowColumnIsTruncated)
                  .stable);
 }
 
+// A half column (a symmetry plane at the half width, a smooth wall) keeps
+// only the wedges that leave through the top within the half width: Eq. 3
+// while the critical wedge fits, above it for narrower columns, where the
+// plane through the far top corner is the most dangerous that fits; no
+// plane fits below a half width of 2 c / (rho g).
+TEST(ColumnStability, HalfColumn)
+{
+  const auto   m     = slump::MohrCoulombMaterial::from_plane_law(0.1, 0.38);
+  const double hc    = slump::critical_height(0.1, 0.38);
+  const double wedge = hc / std::tan(slump::rupture_angle(0.38));
+  EXPECT_NEAR(slump::critical_height_of_half_column(m, wedge), hc, 1e-12);
+  EXPECT_NEAR(slump::critical_height_of_half_column(m, 3.), hc, 1e-12);
+  double previous = hc;
+  for (const double f : {0.9, 0.7, 0.6})
+  {
+    const double w = f * wedge, h = slump::critical_height_of_half_column(m, w);
+    EXPECT_GT(h, previous);
+    // The balancing plane passes through the far top corner.
+    const double alpha = std::atan(h / w);
+    EXPECT_NEAR(m.wedge_height(alpha), h, 1e-10 * h);
+    previous = h;
+  }
+  EXPECT_TRUE(std::isinf(slump::critical_height_of_half_column(
+    m, 2. * m.cohesion_length * std::cos(m.friction_angle))));
+  EXPECT_TRUE(std::isinf(slump::critical_height_of_half_column(m, 0.2)));
+}
+
 TEST(ColumnStability, BadArguments)
 {
   EXPECT_THROW(slump::cohesive_length(-1., 1., 1.), std::invalid_argument);

@@ -110,6 +110,32 @@ namespace slump
                                           double                     free_width,
                                           double relative_tolerance = 1e-10);
 
+  /// What bounds a column of finite width on the side opposite its free
+  /// face.
+  enum class FarSide
+  {
+    /// A second free face (a column standing free on both sides, the width
+    /// being its full width): a mechanism may leave through it.
+    free_face,
+    /// The mid-plane of a symmetric column (the paper's continuum runs
+    /// solve the half column [0, R0] with u_x = 0 on x = 0): a smooth wall
+    /// that no rotating or sliding rigid block may cross, so a mechanism
+    /// must leave through the top within the width.
+    symmetry_plane
+  };
+
+  /// Planar threshold of a half column whose symmetry plane lies at
+  /// `half_width` from the free face: only wedges leaving through the top
+  /// within the half width count, i.e. planes through the toe with
+  /// H_0(alpha) / tan(alpha) <= half_width. That width,
+  /// 2 c cos(phi) / (rho g sin(alpha) sin(alpha - phi)), falls with alpha,
+  /// so the threshold is critical_height() when Eq. 5's wedge fits and
+  /// H_0(alpha_W) above it otherwise, alpha_W the angle of the plane
+  /// through the far top corner; no plane fits (+infinity) below
+  /// half_width = 2 c / (rho g).
+  double critical_height_of_half_column(const MohrCoulombMaterial &material,
+                                        double                     half_width);
+
   /// The smallest free width at which a column's threshold is Eq. 3's H_c
   /// (every narrower column fails below H_c on a truncated plane).
   double full_wedge_width(const MohrCoulombMaterial &material,
