@@ -7,10 +7,14 @@ PNG (and, where a number is fitted, a JSON beside it). `make(name, ...)`
 dispatches by name; `fit_boundary_slope` is the boundary fit of Fig. 10,
 used by the report too.
 """
+import csv
+import io
 import json
 import math
 import os
 import random
+import subprocess
+import sys
 
 import matplotlib
 
@@ -167,6 +171,40 @@ def fig12(out, rows, thresholds=None):
     return _save(fig, out, "fig12_cohesive_contacts.png")
 
 
+# slump-theory, the single source of every theory line drawn here (the
+# formulas live in common/, never in this script): a caller that knows the
+# build directory sets THEORY, else $SLUMP_THEORY, else the repository's
+# build/.
+THEORY = None
+
+
+def theory_csv(mode, **flags):
+    """Rows (dicts of floats) of `slump-theory --table` or `--map` for the
+    given flags; None, with a warning, when slump-theory is not built."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    exe = (THEORY or os.environ.get("SLUMP_THEORY")
+           or os.path.join(root, "build", "common", "slump-theory"))
+    if not os.access(exe, os.X_OK):
+        print(f"slump_figures: {exe} not found (build slump or set "
+              "SLUMP_THEORY): the theory lines are left out", file=sys.stderr)
+        return None
+    text = subprocess.check_output(
+        [exe, f"--{mode}"] + [f"--{k}={v}" for k, v in flags.items()],
+        text=True)
+    # No mechanism fits (+infinity): no point, rather than an axis to inf.
+    return [{k: (float(v) if math.isfinite(float(v)) else math.nan)
+             for k, v in r.items()}
+            for r in csv.DictReader(io.StringIO(text))]
+
+
+def _plot_theory(ax, rows, x, lines):
+    """Plot columns of theory rows against column x; lines: (column,
+    matplotlib format, label)."""
+    for key, fmt, label in lines if rows else []:
+        ax.plot([r[x] for r in rows], [r[key] for r in rows], fmt,
+                label=label, lw=1)
+
+
 def _static_friction(row):
     for key in ("Rheology/Static friction", "static_friction"):
         if _num(row, key) is not None:
@@ -194,8 +232,12 @@ def _time_series(row):
 
 
 def fig6(out, rows, thresholds=None):
-    """Continuum stability map: H0 against l_c, with Eq. 3 and the 2-D
-    invariant wedge (Fig. 6); bisection thresholds with their brackets."""
+    """Continuum stability map: H0 against l_c (Fig. 6), with the theory
+    lines of slump-theory --map for the solved half column (half width R0,
+    symmetry plane): Eq. 3 (the plane law's wedge, which is also Davis's
+    non-dilatant wedge of the 2-D invariant law), the invariant law's wedge
+    and log spiral (upper bounds of the associated material), and the plane
+    law's log spiral (Davis's spiral of the invariant law)."""
     pts = [p for p in map(_column_point, _done(rows)) if p]
     fig, ax = plt.subplots(figsize=(5, 4))
     for style, keep in ((STABLE, True), (COLLAPSED, False)):
@@ -204,11 +246,15 @@ def fig6(out, rows, thresholds=None):
             ax.scatter(*zip(*sel), marker=style["marker"], c=style["color"],
                        label=style["label"], s=18)
     mu = _static_friction(rows[0]) if rows else 0.38
+    r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
     lmax = max([p[0] for p in pts] + [0.3]) * 1.1
-    ax.plot([0, lmax], [0, 4 * lmax / (math.sqrt(mu * mu + 1) - mu)], "k--",
-            label=f"Eq. 3 ($\\mu_s$ = {mu})")
-    ax.plot([0, lmax], [0, 4 * lmax / (1 - mu)], ":", color="gray",
-            label="2-D invariant wedge")
+    _plot_theory(ax, theory_csv("map", mu_s=mu, width=r0,
+                                far_side="symmetry plane", map_max=lmax,
+                                map_rows=12), "l_c", [
+        ("H_c", "k--", f"Eq. 3 = Davis wedge ($\\mu_s$ = {mu})"),
+        ("H_c_invariant", ":", "2-D invariant wedge"),
+        ("H_c_spiral_invariant", "-", "2-D invariant log spiral"),
+        ("H_c_spiral", "-.", "log spiral of Eq. 3 = Davis spiral")])
     ax.set_xlabel(r"$\ell_c$  (same unit as $H_0$; $R_0 = 2$)")
     ax.set_ylabel(r"$H_0$")
     ax.set_xlim(0, lmax)
@@ -249,7 +295,11 @@ def fig3(out, rows, thresholds=None):
 
 
 def fig5(out, rows, thresholds=None):
-    """Rupture angle against mu_s, dry and cohesive, with Eq. 5 (Fig. 5)."""
+    """Rupture angle against mu_s, dry and cohesive (Fig. 5), with the
+    lines of slump-theory --table: Coulomb (Eq. 5 for the plane law), the
+    velocity characteristics of a non-dilatant material (Roscoe, 45 deg),
+    Arthur's intermediate angle, and the chord of the critical log
+    spiral."""
     fig, ax = plt.subplots(figsize=(5, 4))
     groups = {}
     for r in _done(rows):
@@ -262,9 +312,15 @@ def fig5(out, rows, thresholds=None):
         pts.sort()
         ax.plot(*zip(*pts), "s" if lc == 0 else "D",
                 label="no cohesion" if lc == 0 else f"$\\ell_c/H_0$ = {lc:g}")
-    mus = [i / 100 for i in range(0, 81)]
-    ax.plot(mus, [math.degrees(math.atan(m) / 2) + 45 for m in mus], "r--",
-            label="Eq. 5")
+    _plot_theory(ax, theory_csv("table", table_min=0, table_max=0.8,
+                                table_rows=9), "mu_s", [
+        ("alpha_deg", "r--", "Eq. 5 (Coulomb, plane law)"),
+        ("alpha_invariant_deg", "r:", "Coulomb, 2-D invariant law"),
+        ("alpha_arthur_deg", "b-.", "Arthur, plane law"),
+        ("alpha_arthur_invariant_deg", "b:", "Arthur, invariant law"),
+        ("alpha_roscoe_deg", "k-", r"Roscoe ($\psi$ = 0): 45$^\circ$"),
+        ("alpha_spiral_chord_invariant_deg", "g-",
+         "log-spiral chord, invariant law")])
     ax.set_xlabel(r"$\mu_s$")
     ax.set_ylabel(r"rupture angle $\alpha$ (deg)")
     ax.legend(fontsize=8)

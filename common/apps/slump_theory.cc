@@ -14,8 +14,10 @@ namespace
   const std::map<std::string, std::pair<std::string, std::string>> flag_map = {
     {"mu_s", {"Material", "Static friction"}},
     {"l_c", {"Material", "Cohesive length"}},
+    {"psi", {"Material", "Dilatancy angle"}},
     {"H0", {"Column", "Height"}},
     {"width", {"Column", "Free width"}},
+    {"far_side", {"Column", "Far side"}},
     {"k", {"Discrete bridge", "Discrete slope"}},
     {"bond", {"Discrete bridge", "Bond number"}},
     {"phi", {"Discrete bridge", "Solid fraction"}},
@@ -24,26 +26,36 @@ namespace
     {"table_min", {"Table", "Minimum friction"}},
     {"table_max", {"Table", "Maximum friction"}},
     {"table_rows", {"Table", "Rows"}},
+    {"map_max", {"Map", "Maximum cohesive length"}},
+    {"map_rows", {"Map", "Rows"}},
   };
 
   void print_help()
   {
     std::cout
-      << "Usage: slump-theory [FILE.prm] [--FLAG=VALUE ...] [--table]\n\n"
+      << "Usage: slump-theory [FILE.prm] [--FLAG=VALUE ...] "
+         "[--table|--map|--json]\n\n"
          "Prints the stability theory of a vertical cohesive column: the\n"
          "critical height H_c (Eq. 3) and rupture angle (Eq. 5), the wedge\n"
          "height H_0(alpha), the same wedge for the 2-D invariant yield law,\n"
-         "the verdict for a finite column, and the discrete-continuum bridge\n"
-         "(Eq. 17, 21) with Rumpf-Richefeu (Eq. 18-22).\n\n"
+         "the verdict for a finite column, the lines that bracket the\n"
+         "continuum threshold (planar wedge and log spiral for both readings\n"
+         "of the law, and with Davis's non-associated reduced strength), the\n"
+         "rupture angles of Coulomb, Roscoe and Arthur, and the\n"
+         "discrete-continuum bridge (Eq. 17, 21) with Rumpf-Richefeu\n"
+         "(Eq. 18-22).\n\n"
          "Flags (each sets the .prm entry shown; flags override the file):\n";
     for (const auto &[flag, entry] : flag_map)
       std::cout << "  --" << flag << "=VALUE   " << entry.first << "/"
                 << entry.second << "\n";
-    std::cout << "  --table           print the CSV table over mu_s instead\n"
-                 "  --json            print every quantity as one JSON object\n"
-                 "  --print-parameters [prm|short|json|xml|latex|markdown]\n"
-                 "                    print every parameter with its default\n"
-                 "  --help            this text\n";
+    std::cout
+      << "  --table           print the CSV table over mu_s instead\n"
+         "  --map             print the CSV of the stability-map lines\n"
+         "                    H_c against l_c (Fig. 6) instead\n"
+         "  --json            print every quantity as one JSON object\n"
+         "  --print-parameters [prm|short|json|xml|latex|markdown]\n"
+         "                    print every parameter with its default\n"
+         "  --help            this text\n";
   }
 } // namespace
 
@@ -57,8 +69,10 @@ main(int argc, char **argv)
       std::vector<std::string> valued;
       for (const auto &f : flag_map)
         valued.push_back(f.first);
-      const auto cl
-        = slump::CommandLine::parse(argc, argv, valued, {"table", "json"});
+      const auto cl = slump::CommandLine::parse(argc,
+                                                argv,
+                                                valued,
+                                                {"table", "json", "map"});
       if (cl.help)
       {
         print_help();
@@ -92,6 +106,8 @@ main(int argc, char **argv)
       report.parse_parameters(prm);
       if (cl.has_flag("table"))
         report.write_table(std::cout);
+      else if (cl.has_flag("map"))
+        report.write_map(std::cout);
       else if (cl.has_flag("json"))
         report.write_json(std::cout);
       else

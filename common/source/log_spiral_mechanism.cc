@@ -32,7 +32,7 @@ namespace slump
       const double g  = 0.5 * (std::sqrt(5.) - 1.);
       double       x1 = b - g * (b - a), x2 = a + g * (b - a);
       double       f1 = f(x1), f2 = f(x2);
-      while (b - a > 1e-12 * (1. + std::abs(a) + std::abs(b)))
+      while (b - a > 1e-9 * (1. + std::abs(a) + std::abs(b)))
       {
         if (f1 < f2)
           b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = f(x1);
@@ -48,7 +48,7 @@ namespace slump
     // of a finite column puts into the mechanism's threshold).
     double scan_minimum(const std::function<double(double)> &f, double &f_min)
     {
-      constexpr int n      = 64;
+      constexpr int n      = 48;
       int           best   = n;
       double        best_f = inf;
       for (int i = 1; i <= n; ++i)
