@@ -255,7 +255,7 @@ def fig6(out, rows, thresholds=None):
         ("H_c_invariant", ":", "2-D invariant wedge"),
         ("H_c_spiral_invariant", "-", "2-D invariant log spiral"),
         ("H_c_spiral", "-.", "log spiral of Eq. 3 = Davis spiral")])
-    ax.set_xlabel(r"$\ell_c$  (same unit as $H_0$; $R_0 = 2$)")
+    ax.set_xlabel(rf"$\ell_c$  (same unit as $H_0$; $R_0 = {r0:g}$)")
     ax.set_ylabel(r"$H_0$")
     ax.set_xlim(0, lmax)
     ax.legend(fontsize=8)

@@ -17,10 +17,10 @@
 //   c* = beta c, tan(phi*) = beta tan(phi),
 //   beta = cos(psi) cos(phi) / (1 - sin(psi) sin(phi)),
 // a Coulomb law on the band with reduced strength. Davis proposed to apply
-// the associated analyses to (c*, phi*): exact for translational (planar
-// block) mechanisms (Drescher & Detournay, Geotechnique 43, 443-456, 1993),
-// an estimate, not a bound, for rotational ones. psi = phi gives beta = 1;
-// psi = 0 gives c* = c cos(phi), tan(phi*) = sin(phi).
+// the associated analyses to (c*, phi*): justified for translational
+// (planar block) mechanisms (Drescher & Detournay, Geotechnique 43,
+// 443-456, 1993), an estimate, not a bound, for rotational ones. psi = phi
+// gives beta = 1; psi = 0 gives c* = c cos(phi), tan(phi*) = sin(phi).
 //
 // For the 2-D invariant law |tau| = tau_c + mu_s P (sin(phi) = mu_s,
 // c = tau_c / cos(phi)) at psi = 0 this is c* = tau_c and tan(phi*) = mu_s:
