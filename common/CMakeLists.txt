@@ -1,13 +1,21 @@
 # common: the mu(I) rheology, the stability theory (Mohr-Coulomb wedge,
-# Rumpf-Richefeu, the discrete-continuum bridge) and the run I/O shared by
-# both solvers.
+# Rumpf-Richefeu, the discrete-continuum bridge) and the run machinery shared
+# by both solvers (errors and exit codes, parameter files, the run context
+# and summary.json, checkpoint records and fingerprints, the signal guard,
+# CSV series, progress lines, the plot scripts).
 add_library(slump_common
   source/application.cc
+  source/checkpoint_record.cc
   source/checks.cc
   source/column_stability.cc
   source/discrete_bridge.cc
+  source/external_script.cc
+  source/fingerprint.cc
   source/mu_i_rheology.cc
+  source/parameter_file.cc
+  source/run_context.cc
   source/run_io.cc
+  source/signal_guard.cc
   source/summary_json.cc
   source/theory_report.cc
 )
@@ -18,3 +26,4 @@ slump_setup_target(slump_common)
 add_executable(slump-theory apps/slump_theory.cc)
 target_link_libraries(slump-theory slump_common)
 slump_setup_target(slump-theory)
+install(TARGETS slump-theory RUNTIME DESTINATION bin)

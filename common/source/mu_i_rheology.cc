@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
 
 namespace slump
 {
@@ -123,6 +125,7 @@ namespace slump
 
   void MuIRheology::declare_parameters(dealii::ParameterHandler &prm)
   {
+    using dealii::Patterns::Anything;
     using dealii::Patterns::Double;
     using dealii::Patterns::Selection;
     prm.declare_entry("Static friction",
@@ -142,13 +145,31 @@ namespace slump
                       "0.0333333333333333",
                       Double(0.),
                       "d in I = gamma_dot d / sqrt(P/rho) (Eq. 6); the paper "
-                      "takes d = R0/30 (> 0).");
+                      "takes d = R0/30 (> 0). Replaced by 'Grain diameter "
+                      "over R0' when that is set.");
+    prm.declare_entry("Grain diameter over R0",
+                      "",
+                      Anything(),
+                      "d / R0, as the paper gives the grain size of the "
+                      "column (30 grains across R0: 0.0333333333333333); "
+                      "only for a case with a column width R0 (column "
+                      "collapse). Empty: 'Grain diameter' is used.");
     prm.declare_entry("Yield stress",
                       "0",
                       Double(0.),
                       "Cohesive yield stress tau_c of Eq. 8; in the units of "
                       "Table I (rho = g = 1) it equals the cohesive length "
-                      "l_c = tau_c/(rho g) of Eq. 4.");
+                      "l_c = tau_c/(rho g) of Eq. 4. Replaced by 'Cohesive "
+                      "length over H0' when that is set.");
+    prm.declare_entry(
+      "Cohesive length over H0",
+      "",
+      Anything(),
+      "l_c / H0 with l_c = tau_c / (rho g) (Eq. 4): tau_c = (l_c/H0) H0 "
+      "rho |g|, for a case with a column height H0 (column collapse). The "
+      "paper's Fig. 4: 0.1; 0 is the dry column; Eq. 3 puts the threshold "
+      "at H_c = 4 l_c / (sqrt(mu_s^2 + 1) - mu_s), i.e. l_c / H0 = 0.172 "
+      "for mu_s = 0.38. Empty: 'Yield stress' is used.");
     prm.declare_entry("Maximum viscosity",
                       "100",
                       Double(0.),
@@ -157,9 +178,10 @@ namespace slump
                       "change above it.");
     prm.declare_entry("Minimum viscosity",
                       "0",
-                      Double(0.),
-                      "Floor eta_min of the effective viscosity; the "
-                      "reference Basilisk code uses sqrt(d^3).");
+                      Anything(),
+                      "Floor eta_min of the effective viscosity (>= 0), or "
+                      "sqrt(d^3): the floor of the reference Basilisk code, "
+                      "computed from the grain diameter d.");
     prm.declare_entry("Minimum strain rate",
                       "1e-12",
                       Double(0.),
@@ -174,17 +196,76 @@ namespace slump
                       "+ 1/eta_max), smooth (continuous derivative).");
   }
 
+  namespace
+  {
+    // An optional non-negative number ("" : not set).
+    std::optional<double> optional_number(const dealii::ParameterHandler &prm,
+                                          const std::string              &entry)
+    {
+      const std::string text = prm.get(entry);
+      if (text.find_first_not_of(" \t") == std::string::npos)
+        return std::nullopt;
+      std::size_t end   = 0;
+      double      value = 0.;
+      try
+      {
+        value = std::stod(text, &end);
+      }
+      catch (...)
+      {
+        end = 0;
+      }
+      if (end == 0 || text.find_first_not_of(" \t", end) != std::string::npos)
+        throw std::invalid_argument(entry + " = '" + text
+                                    + "': must be a number (or empty)");
+      require_non_negative(entry, value);
+      return value;
+    }
+  } // namespace
+
   void MuIRheology::parse_parameters(const dealii::ParameterHandler &prm)
   {
-    static_friction     = prm.get_double("Static friction");
-    friction_increment  = prm.get_double("Friction increment");
-    reference_inertial  = prm.get_double("Reference inertial number");
-    grain_diameter      = prm.get_double("Grain diameter");
-    yield_stress        = prm.get_double("Yield stress");
-    maximum_viscosity   = prm.get_double("Maximum viscosity");
-    minimum_viscosity   = prm.get_double("Minimum viscosity");
+    static_friction         = prm.get_double("Static friction");
+    friction_increment      = prm.get_double("Friction increment");
+    reference_inertial      = prm.get_double("Reference inertial number");
+    grain_diameter          = prm.get_double("Grain diameter");
+    grain_diameter_over_R0  = optional_number(prm, "Grain diameter over R0");
+    yield_stress            = prm.get_double("Yield stress");
+    cohesive_length_over_H0 = optional_number(prm, "Cohesive length over H0");
+    maximum_viscosity       = prm.get_double("Maximum viscosity");
+    const std::string floor = prm.get("Minimum viscosity");
+    grain_scale_floor       = floor == "sqrt(d^3)";
+    if (!grain_scale_floor)
+    {
+      if (std::strtod(floor.c_str(), nullptr) < 0.)
+        throw std::invalid_argument(
+          "Minimum viscosity = " + floor
+          + ": must be >= 0; sqrt(d^3) selects the reference code's floor "
+            "(a negative value no longer does)");
+      const auto value = optional_number(prm, "Minimum viscosity");
+      if (!value)
+        throw std::invalid_argument(
+          "Minimum viscosity = '': must be a number or sqrt(d^3)");
+      minimum_viscosity = *value;
+    }
+    else
+      minimum_viscosity = std::sqrt(std::pow(grain_diameter, 3));
     minimum_strain_rate = prm.get_double("Minimum strain rate");
     cap = prm.get("Viscosity cap") == "harmonic" ? Cap::harmonic : Cap::minimum;
+    if (!has_relative_entries())
+      check();
+  }
+
+  void MuIRheology::resolve_relative_entries(const double R0,
+                                             const double H0,
+                                             const double g)
+  {
+    if (grain_diameter_over_R0)
+      grain_diameter = *grain_diameter_over_R0 * R0;
+    if (cohesive_length_over_H0)
+      yield_stress = *cohesive_length_over_H0 * H0 * density * g;
+    if (grain_scale_floor)
+      minimum_viscosity = std::sqrt(std::pow(grain_diameter, 3));
     check();
   }
 

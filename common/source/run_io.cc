@@ -1,5 +1,9 @@
+#include <deal.II/base/mpi.h>
+
+#include <slump/common/errors.h>
 #include <slump/common/run_io.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -7,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <slump/common/summary_json.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,6 +37,74 @@ namespace slump
                                + "' is not writable: " + std::strerror(errno));
     test.close();
     fs::remove(probe, error);
+  }
+
+  void prepare_output_directory(const std::string &path,
+                                const std::string &entry,
+                                MPI_Comm           comm)
+  {
+    // Without MPI (slump-dem) the one process is rank 0.
+    const bool  mpi = dealii::Utilities::MPI::job_supports_mpi();
+    std::string error;
+    if (!mpi || dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      try
+      {
+        prepare_output_directory(path);
+      }
+      catch (const std::exception &e)
+      {
+        error = e.what();
+        if (error.empty())
+          error = "cannot be created";
+      }
+    if (mpi)
+      error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+    if (!error.empty())
+      throw BadInput(entry + " = '" + path + "': " + error);
+  }
+
+  void truncate_csv(const std::string &path,
+                    const std::string &column,
+                    const double       last)
+  {
+    std::ifstream in(path);
+    if (!in)
+      return;
+    std::string header;
+    if (!std::getline(in, header))
+      return;
+    auto split = [](const std::string &line)
+    {
+      std::vector<std::string> cells;
+      std::stringstream        s(line);
+      std::string              cell;
+      while (std::getline(s, cell, ','))
+        cells.push_back(cell);
+      if (!line.empty() && line.back() == ',')
+        cells.emplace_back();
+      return cells;
+    };
+    const auto names = split(header);
+    const auto found = std::find(names.begin(), names.end(), column);
+    if (found == names.end())
+      throw std::runtime_error(path + " has no column '" + column + "'");
+    const std::size_t c    = found - names.begin();
+    std::string       kept = header + "\n", line;
+    while (std::getline(in, line) && !in.eof())
+    {
+      // A row is complete when it ends with a newline (getline stopped at
+      // one: not at the end of the file) and has every cell.
+      const auto   cells = split(line);
+      char        *end   = nullptr;
+      const double v     = cells.size() == names.size()
+                             ? std::strtod(cells[c].c_str(), &end)
+                             : 0.;
+      if (cells.size() == names.size() && end != cells[c].c_str()
+          && v <= last + 1e-9 * std::abs(last))
+        kept += line + "\n";
+    }
+    in.close();
+    write_file_atomically(path, kept);
   }
 
   CsvWriter::CsvWriter(const std::string              &path,
@@ -83,13 +156,8 @@ namespace slump
       , interval(interval_s)
       , start(Clock::now())
       , last(start)
-      , out(out ? out : &std::cout)
+      , out(out)
   {
-  }
-
-  void ProgressReporter::set_output(std::ostream *o)
-  {
-    out = o;
   }
 
   double ProgressReporter::wall_time() const

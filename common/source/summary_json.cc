@@ -20,6 +20,12 @@ namespace slump
     entries.emplace_back(key, std::move(value));
   }
 
+  void Summary::append(const Summary &other)
+  {
+    for (const auto &[key, value] : other.entries)
+      set_value(key, value);
+  }
+
   void Summary::set(const std::string &key, double value)
   {
     set_value(key, value);
@@ -56,35 +62,39 @@ namespace slump
       set_value(key, nullptr);
   }
 
-  std::string json_quote(const std::string &s)
+  namespace
   {
-    std::ostringstream out;
-    out << '"';
-    for (const char c : s)
-      switch (c)
-      {
-        case '"':
-          out << "\\\"";
-          break;
-        case '\\':
-          out << "\\\\";
-          break;
-        case '\n':
-          out << "\\n";
-          break;
-        case '\t':
-          out << "\\t";
-          break;
-        default:
-          if (static_cast<unsigned char>(c) < 0x20)
-            out << "\\u" << std::hex << std::setw(4) << std::setfill('0')
-                << static_cast<int>(c) << std::dec;
-          else
-            out << c;
-      }
-    out << '"';
-    return out.str();
-  }
+    // JSON string literal of s (quotes and escapes).
+    std::string json_quote(const std::string &s)
+    {
+      std::ostringstream out;
+      out << '"';
+      for (const char c : s)
+        switch (c)
+        {
+          case '"':
+            out << "\\\"";
+            break;
+          case '\\':
+            out << "\\\\";
+            break;
+          case '\n':
+            out << "\\n";
+            break;
+          case '\t':
+            out << "\\t";
+            break;
+          default:
+            if (static_cast<unsigned char>(c) < 0x20)
+              out << "\\u" << std::hex << std::setw(4) << std::setfill('0')
+                  << static_cast<int>(c) << std::dec;
+            else
+              out << c;
+        }
+      out << '"';
+      return out.str();
+    }
+  } // namespace
 
   std::string Summary::to_json() const
   {

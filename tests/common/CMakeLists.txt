@@ -1,4 +1,5 @@
 add_executable(test_common
+  test_checkpoint_record.cc
   test_mu_i_rheology.cc
   test_column_stability.cc
   test_discrete_bridge.cc
@@ -8,7 +9,7 @@ target_link_libraries(test_common slump_common GTest::gtest_main)
 slump_setup_target(test_common)
 gtest_discover_tests(test_common PROPERTIES LABELS unit)
 
-# slump-theory, the main job until the solvers run: the report prints Eq. 3
+# slump-theory: the report prints Eq. 3
 # for the paper's mu_s = 0.38 (H_c/l_c = 5.799), and bad input fails with a
 # message naming the entry.
 add_test(NAME theory.report

@@ -2,6 +2,7 @@
 // command-line and parameter-file errors.
 
 #include <slump/common/application.h>
+#include <slump/common/external_script.h>
 #include <slump/common/run_io.h>
 #include <slump/common/summary_json.h>
 
@@ -167,4 +168,17 @@ TEST(RunIO, CommandLine)
   EXPECT_EQ(slump::run_program("p",
                                []() -> int { throw slump::RunFailure("x"); }),
             slump::exit_failure);
+}
+
+TEST(RunIO, ScriptsRunWithoutAShell)
+{
+  // A user's path with shell syntax in it reaches the program as one
+  // argument: nothing is executed by a shell.
+  const auto        dir    = scratch("no_shell");
+  const std::string marker = dir + "/injected";
+  slump::prepare_output_directory(dir);
+  EXPECT_EQ(slump::run_without_shell({"/bin/echo", "out;touch " + marker}), 0);
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_EQ(slump::run_without_shell({"/bin/sh", "-c", "exit 3"}), 3);
+  EXPECT_EQ(slump::run_without_shell({dir + "/no_such_program"}), -1);
 }

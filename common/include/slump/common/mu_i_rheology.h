@@ -2,8 +2,8 @@
 
 // The regularised cohesive mu(I) rheology of the paper (Eqs. 6-10).
 //
-// Conventions (shared/reference/numerics.md, shared by both solvers and the
-// tests):
+// Conventions (those of the mu(I) literature, Jop et al. 2006; shared by
+// both solvers and the tests):
 //   D          = (grad u + grad u^T) / 2,
 //   gamma_dot  = sqrt(2 D:D)                (= du/dy in simple shear),
 //   P          = max(p, 0)                  (the clipped total pressure),
@@ -25,6 +25,8 @@
 // tau_c + mu P > 0.
 
 #include <deal.II/base/parameter_handler.h>
+
+#include <optional>
 
 namespace slump
 {
@@ -84,9 +86,39 @@ namespace slump
     ViscosityAndDerivatives viscosity(double strain_rate,
                                       double pressure) const;
 
-    /// Parameters as entries of the current subsection of prm.
+    /// The one schema of the law in every case: its entries in the current
+    /// subsection of prm (the subsection "mu(I)" of "Material model").
+    /// Besides the absolute grain diameter and yield stress, a case that
+    /// knows the column's width R0 and height H0 accepts them as the paper
+    /// gives them: "Grain diameter over R0" (d = (d/R0) R0) and "Cohesive
+    /// length over H0" (tau_c = (l_c/H0) H0 rho |g|, Eq. 4); set, they
+    /// replace "Grain diameter" and "Yield stress". "Minimum viscosity" is
+    /// a number or sqrt(d^3), the reference code's floor.
     static void declare_parameters(dealii::ParameterHandler &prm);
-    void        parse_parameters(const dealii::ParameterHandler &prm);
+
+    /// Read the entries (the density is the caller's, set before). Throws
+    /// std::invalid_argument naming the entry for a bad value. Without
+    /// relative entries the law is checked at once; with them, once
+    /// resolve_relative_entries() has given the lengths.
+    void parse_parameters(const dealii::ParameterHandler &prm);
+
+    /// The relative entries as read (empty: not set).
+    std::optional<double> grain_diameter_over_R0;
+    std::optional<double> cohesive_length_over_H0;
+
+    bool has_relative_entries() const
+    {
+      return grain_diameter_over_R0 || cohesive_length_over_H0;
+    }
+
+    /// Turn the relative entries into d and tau_c for a column of width
+    /// @p R0 and height @p H0 under gravity @p g (and the floor sqrt(d^3)
+    /// into a number), then check() the law.
+    void resolve_relative_entries(double R0, double H0, double g);
+
+  private:
+    /// "Minimum viscosity = sqrt(d^3)".
+    bool grain_scale_floor = false;
   };
 
   /// gamma_dot = sqrt(2 D:D) from the components of a symmetric tensor D

@@ -29,6 +29,9 @@ namespace slump
     /// null when the optional is empty (e.g. a rupture angle not measured).
     void set(const std::string &key, const std::optional<double> &value);
 
+    /// Add (or replace) every figure of @p other, in its order.
+    void append(const Summary &other);
+
     /// The JSON text (keys in insertion order; non-finite numbers as null).
     std::string to_json() const;
 
@@ -43,6 +46,4 @@ namespace slump
   /// Write `text` to `path` through a temporary file and a rename.
   void write_file_atomically(const std::string &path, const std::string &text);
 
-  /// JSON string literal of s (quotes and escapes).
-  std::string json_quote(const std::string &s);
 } // namespace slump
