@@ -49,6 +49,17 @@ function(slump_setup_target target)
   target_compile_options(${target} PRIVATE ${SLUMP_WARNINGS})
 endfunction()
 
+# The plot scripts the executables run at the end of a run (Output/Write
+# PNG, Column/PNG) sit beside them: share/slump/ of the build tree and of the
+# install tree (found from the executable's own path, common/
+# external_script.h).
+foreach(script plot_column.py plot_dem_column.py)
+  configure_file(${CMAKE_SOURCE_DIR}/scripts/${script}
+    ${CMAKE_BINARY_DIR}/share/slump/${script} COPYONLY)
+  install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/${script}
+    DESTINATION share/slump)
+endforeach()
+
 enable_testing()
 include(GoogleTest)
 

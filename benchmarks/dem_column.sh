@@ -15,7 +15,7 @@
 # changes with the realisation: --seeds runs one column per seed (each
 # with its own preparation, one after the other) and prints each and the
 # median. With --sweep it then runs the three Table II studies
-# (parameter_files/study_dem_series_{A,B,C}.prm, one case per core) and
+# (parameter_files/studies/study_dem_series_{A,B,C}.prm, one case per core) and
 # prints the wall time of the whole sweep.
 set -e
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -98,7 +98,7 @@ if [ "$sweep" = yes ]; then
   t0=$(date +%s)
   for s in A B C; do
     $py "$here/scripts/slump_study.py" \
-      "$here/parameter_files/study_dem_series_$s.prm" --build-dir "$build"
+      "$here/parameter_files/studies/study_dem_series_$s.prm" --build-dir "$build"
   done
   echo "Table II sweep (A, B, C): $(( $(date +%s) - t0 )) s wall (target 3600 s)"
 fi

@@ -144,7 +144,9 @@ work, runs = sys.argv[1], sys.argv[2:]
 
 def figures(d):
     s = json.load(open(os.path.join(d, "summary.json")))
-    ts = list(csv.DictReader(open(os.path.join(d, "time_series.csv"))))
+    # Row 0 of a transient run is its initial state (no solve).
+    ts = [t for t in csv.DictReader(open(os.path.join(d, "time_series.csv")))
+          if float(t["step"]) > 0]
     it = [r for r in csv.DictReader(open(os.path.join(d, "nonlinear.csv")))
           if float(r["linear_iterations"]) > 0]
     n = len(ts)

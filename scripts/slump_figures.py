@@ -168,7 +168,8 @@ def fig12(out, rows, thresholds=None):
 
 
 def _static_friction(row):
-    for key in ("Rheology/Static friction", "static_friction"):
+    for key in ("Material model/mu(I)/Static friction",
+                "Rheology/Static friction", "static_friction"):
         if _num(row, key) is not None:
             return _num(row, key)
     return 0.38
@@ -221,9 +222,16 @@ def fig3(out, rows, thresholds=None):
     of the front against eta_max (Fig. 3 and its inset)."""
     fig, (ax, inset) = plt.subplots(1, 2, figsize=(9, 4))
     creep = []
-    for r in sorted(_done(rows), key=lambda r: _num(
-            r, "Rheology/Maximum viscosity") or 0):
-        eta = _num(r, "Rheology/Maximum viscosity")
+    def _eta_max(r):
+        # The key of the study's parameter (the old schema's for studies
+        # run before the mu(I) law had one schema).
+        for key in ("Material model/mu(I)/Maximum viscosity",
+                    "Rheology/Maximum viscosity"):
+            if _num(r, key) is not None:
+                return _num(r, key)
+        return None
+    for r in sorted(_done(rows), key=lambda r: _eta_max(r) or 0):
+        eta = _eta_max(r)
         ts = _time_series(r)
         if ts is None or eta is None:
             continue

@@ -4,7 +4,7 @@
     slump_report.py [--runs DIR] [--out doc/report.md] [--build-dir build]
 
 Reads the study output directories under --runs (default runs/, written by
-slump_study.py with the parameter_files/study_*.prm files), computes the
+slump_study.py with the parameter_files/studies/study_*.prm files), computes the
 bridge (Eq. 17, 21) and Rumpf-Richefeu (Eq. 20, 22) from the measured
 discrete slope, phi and Z_c with `slump-theory --json`, draws Fig. 11 (both
 models on one map), copies the figures next to the page and writes a table
@@ -27,6 +27,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # that stands in for B when the full one has not been run.
 DISCRETE = ("dem_series_A", "dem_series_B", "dem_series_C",
             "dem_series_B_small")
+
+
+def law_entry(row, entry):
+    """The value of a mu(I) entry in a study's row: Material model/mu(I)/
+    ENTRY, or Rheology/ENTRY for studies run with the column's old schema."""
+    for key in ("Material model/mu(I)/" + entry, "Rheology/" + entry):
+        if row.get(key) not in (None, ""):
+            return row[key]
+    return None
 
 
 def read_csv(path):
@@ -113,7 +122,7 @@ class Report:
         d = self.study("fem_threshold_friction")
         if d:
             for t in read_csv(os.path.join(d, "thresholds.csv")) or []:
-                m = float(t["Rheology/Static friction"])
+                m = float(law_entry(t, "Static friction"))
                 x, u = float(t["threshold"]), float(t["uncertainty"])
                 thm = self.theory(mu_s=m)
                 self.add(f"continuum H_c/l_c at mu_s = {m}",
@@ -142,8 +151,8 @@ class Report:
                 continue
             for r in read_csv(os.path.join(d, "results.csv")) or []:
                 if r.get("rupture_angle_deg") not in (None, "", "None"):
-                    m = float(r["Rheology/Static friction"])
-                    lc = r.get("Rheology/Cohesive length over H0")
+                    m = float(law_entry(r, "Static friction"))
+                    lc = law_entry(r, "Cohesive length over H0")
                     self.add(f"rupture angle, mu_s = {m}, l_c/H0 = {lc} "
                              f"({when})",
                              f"{float(r['rupture_angle_deg']):.1f} deg",

@@ -1,11 +1,12 @@
-// slump-fem: the continuum solver. Reads a .prm file, runs it (serially or
-// under mpirun), writes its output directory; see doc/fem.md.
+// slump-fem: the continuum solver. Reads a .prm file, runs the case its
+// "Problem" entry names (serially or under mpirun) and writes its output
+// directory; see doc/fem.md, doc/column.md and doc/code_map.md.
 
 #include <deal.II/base/mpi.h>
 
 #include <slump/common/application.h>
-#include <slump/fem/column_collapse.h>
-#include <slump/fem/simulation.h>
+#include <slump/common/run_context.h>
+#include <slump/fem/continuum_problem.h>
 
 #include <iostream>
 
@@ -19,18 +20,48 @@ namespace
          "       mpirun -np N slump-fem FILE.prm\n\n"
          "Incompressible Navier-Stokes with the regularised cohesive mu(I)\n"
          "rheology (Taylor-Hood Q2-Q1, BDF2, Picard/Newton, MUMPS or\n"
-         "FGMRES-AMG). The parameter file selects the dimension (entry\n"
-         "'Dimension'), the box mesh, boundary conditions by id, the\n"
-         "material, steady or transient mode and the output directory.\n\n"
-         "  --print-parameters FORMAT  every parameter with its default and\n"
-         "                             documentation (for 'Dimension = 3'\n"
-         "                             give the file too)\n"
+         "FGMRES-AMG). The entry 'Problem' of the parameter file selects the\n"
+         "case: 'single phase' (the default: a box mesh, boundary conditions\n"
+         "by id, one material, steady or transient) or 'column collapse'\n"
+         "(the two-phase granular column, doc/column.md); 'Dimension' the\n"
+         "space dimension.\n\n"
+         "  --print-parameters FORMAT  every parameter of the case with its\n"
+         "                             default and documentation (give the\n"
+         "                             file for its case and dimension)\n"
          "  --help                     this text\n"
-         "A file with 'set Problem = column collapse' runs the two-phase\n"
-         "granular column (see doc/column.md; its parameters: \n"
-         "slump-fem --print-parameters prm FILE.prm).\n"
          "Exit codes: 0 success, 2 bad input, 3 divergence / solver failure,\n"
-         "4 interrupted (a column run writes a checkpoint first).\n";
+         "4 interrupted (a checkpoint is written first; running the same\n"
+         "file again resumes).\n";
+  }
+
+  template <int dim> int run(const slump::CommandLine &cl, const bool root)
+  {
+    using Problem = slump::fem::ContinuumProblem<dim>;
+    const auto selection
+      = cl.parameter_file.empty()
+          ? slump::fem::ProblemSelection()
+          : slump::fem::ProblemSelection::read(cl.parameter_file);
+    dealii::ParameterHandler prm;
+    Problem::declare_parameters(prm, selection.problem);
+    if (!cl.print_format.empty())
+    {
+      if (root)
+        slump::print_parameters(prm, cl.print_format, std::cout);
+      return 0;
+    }
+    if (cl.parameter_file.empty())
+      throw slump::BadInput("no parameter file given (see --help)");
+    slump::parse_parameter_file(prm,
+                                cl.parameter_file,
+                                Problem::removed_entries());
+    Problem                 problem(prm);
+    const slump::RunContext context("slump-fem",
+                                    cl.parameter_file,
+                                    prm,
+                                    problem.output_directory(),
+                                    "Output/Directory",
+                                    MPI_COMM_WORLD);
+    return problem.run(context);
   }
 } // namespace
 
@@ -53,39 +84,10 @@ main(int argc, char **argv)
           print_help();
         return 0;
       }
-      // Two-phase column collapse (issue 6): files with "set Problem =
-      // column collapse".
-      if (!cl.parameter_file.empty()
-          && slump::fem::is_column_parameter_file(cl.parameter_file))
-        return slump::fem::run_column_collapse(cl);
       const unsigned int dim
         = cl.parameter_file.empty()
             ? 2
-            : slump::fem::read_dimension(cl.parameter_file);
-      dealii::ParameterHandler prm;
-      if (dim == 3)
-        slump::fem::Simulation<3>::declare_parameters(prm);
-      else
-        slump::fem::Simulation<2>::declare_parameters(prm);
-      if (!cl.print_format.empty())
-      {
-        if (root)
-          slump::print_parameters(prm, cl.print_format, std::cout);
-        return 0;
-      }
-      if (cl.parameter_file.empty())
-        throw slump::BadInput("no parameter file given (see --help)");
-      slump::parse_parameter_file(prm, cl.parameter_file);
-      if (dim == 3)
-      {
-        slump::fem::Simulation<3> simulation(prm);
-        simulation.run();
-      }
-      else
-      {
-        slump::fem::Simulation<2> simulation(prm);
-        simulation.run();
-      }
-      return 0;
+            : slump::fem::ProblemSelection::read(cl.parameter_file).dimension;
+      return dim == 3 ? run<3>(cl, root) : run<2>(cl, root);
     });
 }

@@ -4,7 +4,7 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/boundary_conditions.h>
 #include <slump/fem/functions.h>
 

@@ -5,6 +5,8 @@
 #include <deal.II/lac/vector.h>
 
 #include <slump/fem/column_measurements.h>
+
+#include <Eigen/Dense>
 #include <slump/fem/column_two_phase_material.h>
 
 #include <algorithm>
@@ -311,18 +313,18 @@ namespace slump::fem
     line.rows = xs.size();
     if (xs.size() < 3)
       return line;
-    // Least squares x = a + s y.
-    const double n  = xs.size();
-    double       my = 0., mx = 0.;
+    // Least squares x = a + s y (Eigen's Householder QR of the design
+    // matrix [1, y_k]); rows at one height only fit no line.
+    Eigen::MatrixXd A(xs.size(), 2);
+    Eigen::VectorXd b(xs.size());
     for (unsigned int k = 0; k < xs.size(); ++k)
-      my += ys[k] / n, mx += xs[k] / n;
-    double syy = 0., sxy = 0.;
-    for (unsigned int k = 0; k < xs.size(); ++k)
-      syy += (ys[k] - my) * (ys[k] - my), sxy += (ys[k] - my) * (xs[k] - mx);
-    if (syy <= 0.)
+      A(k, 0) = 1., A(k, 1) = ys[k], b(k) = xs[k];
+    const auto qr = A.colPivHouseholderQr();
+    if (qr.rank() < 2)
       return line;
-    line.slope     = sxy / syy;
-    line.intercept = mx - line.slope * my;
+    const Eigen::Vector2d fit = qr.solve(b);
+    line.intercept            = fit(0);
+    line.slope                = fit(1);
     if (!(line.slope < 0.))
       return line; // not a line rising towards the axis
     line.measurable = true;

@@ -1,6 +1,6 @@
 #include <deal.II/grid/grid_generator.h>
 
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/geometry.h>
 
 #include <sstream>

@@ -2,7 +2,7 @@
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/linear_solver.h>
 
 #include <algorithm>

@@ -1,9 +1,10 @@
 #include <deal.II/base/parsed_function.h>
 
-#include <slump/common/application.h>
 #include <slump/common/checks.h>
+#include <slump/common/errors.h>
 #include <slump/fem/material_model.h>
 
+#include <cctype>
 #include <cmath>
 
 namespace slump::fem
@@ -74,20 +75,17 @@ namespace slump::fem
       }
       else
       {
-        prm.enter_subsection("mu(I)");
-        slump::MuIRheology law;
-        try
-        {
-          law.parse_parameters(prm);
-        }
-        catch (const std::invalid_argument &e)
-        {
-          throw slump::BadInput(std::string("Material model/mu(I): ")
-                                + e.what());
-        }
         prm.leave_subsection();
-        law.density = density;
-        model       = std::make_unique<MuIMaterial<dim>>(law);
+        slump::MuIRheology law = parse_mu_i_law(prm);
+        prm.enter_subsection("Material model");
+        if (law.has_relative_entries())
+          throw slump::BadInput(
+            std::string("Material model/mu(I)/")
+            + (law.grain_diameter_over_R0 ? "Grain diameter over R0"
+                                          : "Cohesive length over H0")
+            + ": only a case with a column (Problem = column collapse) "
+              "knows R0 and H0; give Grain diameter and Yield stress");
+        model = std::make_unique<MuIMaterial<dim>>(law);
       }
     }
     catch (const std::invalid_argument &e)
@@ -96,6 +94,30 @@ namespace slump::fem
     }
     prm.leave_subsection();
     return model;
+  }
+
+  slump::MuIRheology parse_mu_i_law(ParameterHandler &prm)
+  {
+    slump::MuIRheology law;
+    prm.enter_subsection("Material model");
+    law.density = prm.get_double("Density");
+    prm.enter_subsection("mu(I)");
+    try
+    {
+      law.parse_parameters(prm);
+    }
+    catch (const std::invalid_argument &e)
+    {
+      // Messages about one entry start with its name ("Minimum viscosity
+      // = -1: ..."), those of MuIRheology::check() with the quantity.
+      const std::string what = e.what();
+      throw slump::BadInput("Material model/mu(I)"
+                            + std::string(std::isupper(what[0]) ? "/" : ": ")
+                            + what);
+    }
+    prm.leave_subsection();
+    prm.leave_subsection();
+    return law;
   }
 
   template <int dim>

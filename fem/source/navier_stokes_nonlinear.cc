@@ -4,7 +4,7 @@
 
 #include <deal.II/base/timer.h>
 
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/navier_stokes.h>
 
 #include <cmath>

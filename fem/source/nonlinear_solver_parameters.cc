@@ -1,6 +1,6 @@
 #include <deal.II/base/utilities.h>
 
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/nonlinear_solver_parameters.h>
 
 namespace slump::fem

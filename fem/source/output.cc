@@ -7,8 +7,7 @@
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
-#include <slump/common/application.h>
-#include <slump/common/run_io.h>
+#include <slump/common/errors.h>
 #include <slump/fem/output.h>
 
 #include <cmath>
@@ -19,25 +18,9 @@ namespace slump::fem
 {
   using namespace dealii;
 
-  void OutputParameters::declare_parameters(ParameterHandler &prm)
+  void ProfileParameters::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Output");
-    prm.declare_entry(
-      "Directory",
-      "output-fem",
-      Patterns::Anything(),
-      "Output directory of the run (created if absent): "
-      "fields (solution-*.pvtu, solution.pvd), time_series.csv, "
-      "nonlinear.csv, profile.csv, summary.json.");
-    prm.declare_entry("Field output interval",
-                      "0",
-                      Patterns::Integer(0),
-                      "Write the fields every this many time steps (0: only "
-                      "the initial and the final state).");
-    prm.declare_entry("Write fields",
-                      "true",
-                      Patterns::Bool(),
-                      "Write VTU/PVD fields at all.");
     prm.declare_entry("Profile start",
                       "",
                       Patterns::Anything(),
@@ -55,14 +38,11 @@ namespace slump::fem
     prm.leave_subsection();
   }
 
-  void OutputParameters::parse_parameters(ParameterHandler  &prm,
-                                          const unsigned int dim)
+  void ProfileParameters::parse_parameters(ParameterHandler  &prm,
+                                           const unsigned int dim)
   {
     prm.enter_subsection("Output");
-    directory    = prm.get("Directory");
-    interval     = prm.get_integer("Field output interval");
-    write_fields = prm.get_bool("Write fields");
-    auto point   = [&](const std::string &entry)
+    auto point = [&](const std::string &entry)
     {
       std::vector<double> p;
       for (const auto &s : Utilities::split_string_list(prm.get(entry)))
@@ -80,25 +60,30 @@ namespace slump::fem
                               + std::to_string(dim) + " coordinates");
       return p;
     };
-    profile_start  = point("Profile start");
-    profile_end    = point("Profile end");
-    profile_points = prm.get_integer("Profile points");
-    if (profile_start.empty() != profile_end.empty())
+    start  = point("Profile start");
+    end    = point("Profile end");
+    points = prm.get_integer("Profile points");
+    if (start.empty() != end.empty())
       throw slump::BadInput(
         "Output/Profile end: give both Profile start and Profile end");
     prm.leave_subsection();
-    if (directory.empty())
-      throw slump::BadInput("Output/Directory: must not be empty");
   }
 
   namespace
   {
-    // gamma_dot, eta, I from the solution values and gradients.
-    template <int dim> class DerivedQuantities : public DataPostprocessor<dim>
+    // gamma_dot, eta, I, the phase H and rho of the material from the
+    // solution values and gradients (and the case's phase at the points).
+    template <int dim>
+    class MaterialPostprocessor : public DataPostprocessor<dim>
     {
     public:
-      DerivedQuantities(const MaterialModel<dim> &material, const double time)
+      MaterialPostprocessor(const MaterialModel<dim> &material,
+                            const DoFHandler<dim>    &flow_dofs,
+                            const PhaseAtPoints<dim> &phase,
+                            const double              time)
           : material(material)
+          , flow_dofs(flow_dofs)
+          , phase(phase)
           , time(time)
       {
       }
@@ -111,6 +96,16 @@ namespace slump::fem
         MaterialInputs<dim> in(n);
         MaterialOutputs     out(n);
         in.time = time;
+        if (phase)
+        {
+          const auto cell = inputs.template get_cell<dim>();
+          const typename DoFHandler<dim>::active_cell_iterator active(
+            &flow_dofs.get_triangulation(),
+            cell->level(),
+            cell->index(),
+            &flow_dofs);
+          phase(active, inputs.evaluation_points, in.phase);
+        }
         for (unsigned int q = 0; q < n; ++q)
         {
           in.position[q] = inputs.evaluation_points[q];
@@ -127,12 +122,15 @@ namespace slump::fem
             = std::sqrt(2. * (in.strain_rate[q] * in.strain_rate[q]));
           computed[q](1) = out.viscosity[q];
           computed[q](2) = out.inertial_number[q];
+          computed[q](3) = in.phase[q];
+          computed[q](4) = out.density[q];
         }
       }
 
       std::vector<std::string> get_names() const override
       {
-        return {"strain_rate", "viscosity", "inertial_number"};
+        return {
+          "strain_rate", "viscosity", "inertial_number", "phase", "density"};
       }
 
       std::vector<DataComponentInterpretation::DataComponentInterpretation>
@@ -140,7 +138,7 @@ namespace slump::fem
       {
         return std::vector<
           DataComponentInterpretation::DataComponentInterpretation>(
-          3, DataComponentInterpretation::component_is_scalar);
+          5, DataComponentInterpretation::component_is_scalar);
       }
 
       UpdateFlags get_needed_update_flags() const override
@@ -150,30 +148,11 @@ namespace slump::fem
 
     private:
       const MaterialModel<dim> &material;
+      const DoFHandler<dim>    &flow_dofs;
+      const PhaseAtPoints<dim> &phase;
       const double              time;
     };
   } // namespace
-
-  void prepare_output_directory_on_all_ranks(MPI_Comm           comm,
-                                             const std::string &directory,
-                                             const std::string &entry)
-  {
-    std::string error;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      try
-      {
-        slump::prepare_output_directory(directory);
-      }
-      catch (const std::exception &e)
-      {
-        error = e.what();
-        if (error.empty())
-          error = "cannot be created";
-      }
-    error = Utilities::MPI::broadcast(comm, error, 0);
-    if (!error.empty())
-      throw slump::BadInput(entry + " = '" + directory + "': " + error);
-  }
 
   template <int dim>
   FieldWriter<dim>::FieldWriter(const std::string &directory)
@@ -182,28 +161,45 @@ namespace slump::fem
   }
 
   template <int dim>
-  void FieldWriter<dim>::write(const NavierStokesSolver<dim> &solver,
-                               const double                   time,
-                               const std::string &)
+  void FieldWriter<dim>::set_times(const std::vector<double> &times)
+  {
+    written = times;
+    records.clear();
+    for (unsigned int i = 0; i < times.size(); ++i)
+      records.emplace_back(times[i],
+                           "solution_" + Utilities::int_to_string(i, 4)
+                             + ".pvtu");
+  }
+
+  template <int dim>
+  void FieldWriter<dim>::write(const NavierStokesSolver<dim>       &solver,
+                               const double                         time,
+                               const std::vector<OutputField<dim>> &extra,
+                               const PhaseAtPoints<dim>            &phase)
   {
     const auto &dof_handler = solver.get_dof_handler();
     const auto &tria        = dof_handler.get_triangulation();
     MPI_Comm    comm        = dof_handler.get_communicator();
 
     DataOut<dim> data_out;
-    data_out.attach_dof_handler(dof_handler);
+    data_out.attach_triangulation(tria);
     std::vector<std::string> names(dim, "velocity");
     names.emplace_back("pressure");
     std::vector<DataComponentInterpretation::DataComponentInterpretation>
       interpretation(dim,
                      DataComponentInterpretation::component_is_part_of_vector);
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
-    data_out.add_data_vector(solver.solution(),
+    data_out.add_data_vector(dof_handler,
+                             solver.solution(),
                              names,
-                             DataOut<dim>::type_dof_data,
                              interpretation);
-    const DerivedQuantities<dim> derived(solver.material_model(), time);
-    data_out.add_data_vector(solver.solution(), derived);
+    for (const auto &field : extra)
+      data_out.add_data_vector(*field.dof_handler, *field.vector, field.name);
+    const MaterialPostprocessor<dim> derived(solver.material_model(),
+                                             dof_handler,
+                                             phase,
+                                             time);
+    data_out.add_data_vector(dof_handler, solver.solution(), derived);
     Vector<float> partition(tria.n_active_cells());
     for (unsigned int i = 0; i < partition.size(); ++i)
       partition(i) = tria.locally_owned_subdomain();
@@ -211,8 +207,9 @@ namespace slump::fem
     data_out.build_patches(solver.get_mapping(), 2);
 
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(
-      directory + "/", "solution", counter++, comm, 4, 0);
+      directory + "/", "solution", written.size(), comm, 4, 0);
     records.emplace_back(time, pvtu);
+    written.push_back(time);
     if (Utilities::MPI::this_mpi_process(comm) == 0)
     {
       std::ofstream pvd(directory + "/solution.pvd");

@@ -1,4 +1,4 @@
-#include <slump/common/application.h>
+#include <slump/common/errors.h>
 #include <slump/fem/time_stepping.h>
 
 namespace slump::fem

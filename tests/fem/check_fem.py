@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks of the continuum solver's verification runs against exact
 solutions computed here, independently of the solver and of the exact
-expressions in the .prm files (shared/reference/targets.md, section 4).
+expressions in the .prm files (Poiseuille, Bingham and Bagnold flows of
+the mu(I) law, GDR MiDi 2004; Jop et al. 2006).
 
 usage: check_fem.py CASE OUTPUT_DIR [more output dirs / options]
 
@@ -33,12 +34,12 @@ def rows(d, name):
         return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
-# The paper's rheology (targets.md section 2).
+# The paper's rheology (its Table I).
 MU_S, DMU, I0, D = 0.38, 0.26, 0.279, 1.0 / 30.0
 
 
 def bagnold_velocity(y, theta_deg, h=1.0, g=1.0):
-    """Bagnold profile u(y) of a mu(I) layer (targets.md section 4)."""
+    """Bagnold profile u(y) of a mu(I) layer (GDR MiDi 2004)."""
     t = math.tan(math.radians(theta_deg))
     i_theta = I0 * (t - MU_S) / (MU_S + DMU - t)
     return (2.0 / 3.0) * (i_theta / D) * math.sqrt(
@@ -96,7 +97,7 @@ def bagnold(d, theta, expected_surface):
     us = bagnold_velocity(1.0, theta)
     check(abs(us - expected_surface) < 5e-4,
           f"Bagnold {theta} deg: exact surface velocity {us:.4f} = "
-          f"targets.md {expected_surface} (3 digits)")
+          f"the exact {expected_surface} (3 digits)")
     top = max(prof, key=lambda r: r["y"])
     check(abs(top["u_x"] - us) < 1e-3 * us,
           f"Bagnold {theta} deg: surface velocity {top['u_x']:.5f} vs exact "
@@ -171,7 +172,7 @@ def creep(d, theta=15.0, eta_max=100.0):
 
 
 def bagnold_yield(d, theta=25.0, tau_c=0.02, h=1.0, eta_max=100.0):
-    # Plug depth and sheared profile (targets.md section 4), integrated
+    # Plug depth and sheared profile (Bagnold with a yield stress), integrated
     # here with the midpoint rule on 20000 intervals (error < 1e-8).
     ct, t = math.cos(math.radians(theta)), math.tan(math.radians(theta))
     y_p = h - tau_c / (ct * (t - MU_S))
@@ -234,7 +235,7 @@ def bingham(dirs):
     y0 = tau / G
     u_bingham_plug = G * (H - y0) ** 2 / (2 * mu)
     check(abs(u_bingham_plug - 0.045) < 1e-12,
-          f"Bingham: exact plug velocity {u_bingham_plug} = targets.md 0.045")
+          f"Bingham: exact plug velocity {u_bingham_plug} = 0.045")
 
     def u_bingham(y):
         y = abs(y)

@@ -32,7 +32,7 @@ import sys
 from study_check import check, read_csv, run_study
 
 rows = run_study("fem_eta_max_small", sys.argv[1], jobs=2)
-by_eta = {float(r["Rheology/Maximum viscosity"]): r for r in rows}
+by_eta = {float(r["Material model/mu(I)/Maximum viscosity"]): r for r in rows}
 check(set(by_eta) == {10.0, 1000.0}, f"runs for eta_max = {sorted(by_eta)}")
 
 

@@ -33,7 +33,7 @@ from study_check import check, run_study
 rows = run_study("fem_rupture_angle_small", sys.argv[1], jobs=2)
 angle, eq5 = {}, {}
 for r in rows:
-    mu = float(r["Rheology/Static friction"])
+    mu = float(r["Material model/mu(I)/Static friction"])
     check(float(r["cohesive_length_over_H0"]) == 0 and r["stable"] == "False",
           f"mu_s = {mu}: the dry column collapses")
     check(r["rupture_angle_deg"] not in ("", None),

@@ -15,7 +15,7 @@ r = subprocess.run([sys.executable, os.path.join(here, "..", "..", "scripts",
                     build, "--jobs", "2"], capture_output=True, text=True)
 print(r.stdout, r.stderr)
 assert r.returncode == 0, "study failed"
-rows = {float(x["Rheology/Cohesive length over H0"]): x
+rows = {float(x["Material model/mu(I)/Cohesive length over H0"]): x
         for x in csv.DictReader(open("fem_study_small/results.csv"))}
 assert set(rows) == {0.05, 0.3}, rows.keys()
 assert rows[0.3]["stable"] == "True", rows[0.3]

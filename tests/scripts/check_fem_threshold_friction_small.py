@@ -32,7 +32,7 @@ rows = run_study("fem_threshold_friction_small", sys.argv[1], jobs=2)
 check(len(rows) == 6, f"one bisection round of 2 runs per mu_s "
       f"({len(rows)} runs)")
 for r in rows:
-    mu, q = float(r["Rheology/Static friction"]), float(r["$q"])
+    mu, q = float(r["Material model/mu(I)/Static friction"]), float(r["$q"])
     lc = float(r["cohesive_length_over_H0"])
     check(abs(lc - q * (1 - mu) / 4) < 1e-9 and float(r["height_initial"])
           == 1, f"mu_s = {mu}, q = {q:.4f}: l_c/H0 = {lc:.5f}, H0 = 1")
@@ -40,7 +40,7 @@ for r in rows:
         check(r["stop_reason"] == "stable verdict" and float(r["t_end"]) < 2,
               f"mu_s = {mu}, q = {q:.4f}: stable, stopped early at "
               f"t = {float(r['t_end']):.2f}")
-thresholds = {float(t["Rheology/Static friction"]): t for t in
+thresholds = {float(t["Material model/mu(I)/Static friction"]): t for t in
               read_csv("fem_threshold_friction_small/thresholds.csv")}
 check(set(thresholds) == {0.3, 0.38, 0.5}, "a threshold for each mu_s")
 for mu, t in sorted(thresholds.items()):

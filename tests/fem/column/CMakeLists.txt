@@ -1,4 +1,4 @@
-# Validation of the two-phase column collapse (issue 6) at reduced
+# Validation of the two-phase column collapse at reduced
 # resolution: finest level 4 (Q2 cells of L_D/64, velocity nodes at
 # L_D/128, half the paper's resolution) unless stated, no VTU output.
 #
@@ -80,7 +80,7 @@ column_check(cohesive_rupture column_cohesive
 
 # 5. 2 MPI ranks against 1 on the reference case to t = 1: the runout to
 #    1e-3 (solver tolerance and p4est's partition-dependent coarsening,
-#    numerics.md: not bitwise).
+#    not bitwise).
 column_run(serial_t1 column_collapse.prm --set "Time stepping/End time=1")
 column_run(mpi2_t1 column_collapse.prm --set "Time stepping/End time=1"
   --np 2)
@@ -103,9 +103,36 @@ add_test(NAME fem.column.restart
 set_tests_properties(fem.column.restart PROPERTIES LABELS validation
   TIMEOUT 600)
 
-# 7. Bad input: a misspelt entry and an out-of-range value name the entry.
+# 7. A checkpoint is resumed only by the input that wrote it, and only when
+#    it is intact: at finest level 3, killed (SIGKILL) a few steps after a
+#    checkpoint, the run is refused (exit 2) from a copy with a byte of its
+#    mesh file flipped and from one with its record cut in half, and again
+#    with l_c/H0 changed from 0.1 to 0.3 (the message names the entry with
+#    both values); with that entry in Checkpoint/Allow changed entries it
+#    resumes, and its series has every step once (the rows written after
+#    the checkpoint by the killed run are gone).
+add_test(NAME fem.column.resume_checks
+  COMMAND ${SLUMP_PYTHON} ${_col_py} resume_checks $<TARGET_FILE:slump-fem>
+          ${_col_prm}/column_collapse.prm ${_col_out}/resume_checks
+          --set "Mesh refinement/Maximum level=3"
+          --set "Mesh refinement/Minimum level=1"
+          --set "Output/Write fields=false"
+          --set "Output/Write PNG=false"
+          --set "Checkpoint/Interval=5"
+          --set "Time stepping/End time=1")
+set_tests_properties(fem.column.resume_checks PROPERTIES LABELS validation
+  TIMEOUT 600)
+
+# 8. Bad input: a misspelt entry and an out-of-range value name the entry;
+#    an entry of the column's old schema names its replacement.
 add_test(NAME fem.column.bad_entry
   COMMAND ${SLUMP_PYTHON} ${PROJECT_SOURCE_DIR}/tests/expect_failure.py
           --code 2 "Column width"
           -- $<TARGET_FILE:slump-fem> ${CMAKE_CURRENT_SOURCE_DIR}/bad_column.prm)
-set_tests_properties(fem.column.bad_entry PROPERTIES LABELS validation)
+add_test(NAME fem.column.removed_entry
+  COMMAND ${SLUMP_PYTHON} ${PROJECT_SOURCE_DIR}/tests/expect_failure.py
+          --code 2
+          "old_schema.prm:5: Rheology/Cohesive length over H0: this entry was removed.*Material model/mu\\(I\\)/Cohesive length over H0"
+          -- $<TARGET_FILE:slump-fem> ${CMAKE_CURRENT_SOURCE_DIR}/old_schema.prm)
+set_tests_properties(fem.column.bad_entry fem.column.removed_entry
+  PROPERTIES LABELS validation)

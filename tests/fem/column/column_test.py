@@ -7,6 +7,7 @@
     column_test.py cohesive OUT ANGLE_TOLERANCE DEFORMATION_TOLERANCE AREA_TOLERANCE
     column_test.py compare OUT_A OUT_B TOLERANCE
     column_test.py restart EXE BASE.prm OUT [--set ...]
+    column_test.py resume_checks EXE BASE.prm OUT [--set ...]
 
 'run' writes BASE.prm with the overrides into OUT/test.prm (an override
 names an entry by its subsection path; an entry absent from BASE.prm is
@@ -18,6 +19,7 @@ runs; each tolerance is justified in tests/fem/column/CMakeLists.txt.
 import csv
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -117,6 +119,123 @@ def summary(out):
 def series(out):
     with open(os.path.join(out, "time_series.csv")) as f:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def check_series_continues(out, label):
+    """No duplicated or missing rows in time_series.csv and nonlinear.csv
+    after a resume from a checkpoint older than the kill: the steps of the
+    series are 0, 1, ..., n (nonlinear.csv: 1 ... n, each with its
+    iterations in order)."""
+    steps = [int(r["step"]) for r in series(out)]
+    if steps != list(range(len(steps))):
+        fail("%s: time_series.csv steps are not 0..%d in order (%d rows, "
+             "%d distinct)" % (label, len(steps) - 1, len(steps),
+                               len(set(steps))))
+    with open(os.path.join(out, "nonlinear.csv")) as f:
+        rows = [(int(float(r["step"])), int(float(r["iteration"])))
+                for r in csv.DictReader(f)]
+    if rows != sorted(set(rows)) or sorted({k for k, _ in rows}) != steps[1:]:
+        fail("%s: nonlinear.csv has duplicated or missing steps" % label)
+    print("%s: %d steps in the series, none twice" % (label, len(steps)))
+
+
+def run_expect(command_line, code, pattern, out):
+    """Run, expect exit code `code` and standard error matching `pattern`;
+    a refused resume writes no summary.json."""
+    r = subprocess.run(command_line, capture_output=True, text=True)
+    print("exit %d: %s" % (r.returncode, r.stderr.strip()[-600:]))
+    if r.returncode != code:
+        fail("exit code %d, expected %d" % (r.returncode, code))
+    if pattern and not re.search(pattern, r.stderr):
+        fail("the message does not match %r" % pattern)
+    if code != 0 and os.path.exists(os.path.join(out, "summary.json")):
+        fail("a refused run wrote summary.json")
+
+
+def kill_after_checkpoint(exe, prm, out, np):
+    """Run until a checkpoint exists and some steps after it, then SIGKILL:
+    the output directory holds a checkpoint older than its series."""
+    p = subprocess.Popen(command(exe, prm, np))
+    last = os.path.join(out, "checkpoint", "last")
+    t0 = time.time()
+    while not os.path.exists(last) and p.poll() is None:
+        time.sleep(0.05)
+        if time.time() - t0 > 300:
+            p.kill()
+            fail("no checkpoint written")
+    csvfile = os.path.join(out, "time_series.csv")
+
+    def lines():
+        with open(csvfile) as f:
+            return len(f.readlines())
+    rows = lines()
+    while p.poll() is None and lines() < rows + 3:
+        time.sleep(0.05)
+    if p.poll() is not None:
+        fail("the run ended before it could be killed")
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+
+
+def damaged_copy(out, name, damage):
+    """A copy of the output directory with its checkpoint damaged."""
+    copy = out + "_" + name
+    shutil.rmtree(copy, ignore_errors=True)
+    shutil.copytree(out, copy)
+    slot = open(os.path.join(copy, "checkpoint", "last")).read().strip()
+    damage(os.path.join(copy, "checkpoint", slot))
+    prm = os.path.join(copy, "test.prm")
+    with open(prm) as f:
+        text = f.read()
+    with open(prm, "w") as f:
+        f.write(override(text, [("Output/Directory", copy)]))
+    return copy, prm
+
+
+def flip_mesh_byte(slot):
+    path = os.path.join(slot, "mesh_fixed.data")
+    data = bytearray(open(path, "rb").read())
+    data[len(data) // 2] ^= 0x5A
+    open(path, "wb").write(bytes(data))
+
+
+def truncate_record(slot):
+    path = os.path.join(slot, "state.bin")
+    data = open(path, "rb").read()
+    open(path, "wb").write(data[: len(data) // 2])
+
+
+def resume_checks(args):
+    """A checkpoint is resumed only by the input that wrote it and only
+    when it is intact: a changed entry is refused (exit 2, the entry with
+    both values), unless Checkpoint/Allow changed entries lists it; a
+    checkpoint with a flipped byte or a truncated record is refused (exit
+    2); the resumed run's series has no duplicated rows."""
+    settings, rest, np = parse_sets(args)
+    exe, base, out = rest
+    shutil.rmtree(out, ignore_errors=True)
+    prm = write_prm(base, out, settings)
+    kill_after_checkpoint(exe, prm, out, np)
+
+    for name, damage, pattern in (
+            ("flipped", flip_mesh_byte,
+             r"mesh_fixed.data is corrupt: its data do not match"),
+            ("truncated", truncate_record, r"state.bin' is truncated")):
+        copy, copy_prm = damaged_copy(out, name, damage)
+        run_expect(command(exe, copy_prm, np), 2, pattern, copy)
+
+    entry = "Material model/mu(I)/Cohesive length over H0"
+    changed = write_prm(base, out, settings + [(entry, "0.3")])
+    run_expect(command(exe, changed, np), 2,
+               re.escape(entry) + r" = 0\.1 there, 0\.3 here", out)
+    allowed = write_prm(base, out, settings + [
+        (entry, "0.3"),
+        ("Checkpoint/Allow changed entries", "Cohesive length over H0")])
+    run_expect(command(exe, allowed, np), 0, None, out)
+    if not summary(out)["resumed"]:
+        fail("the allowed change did not resume")
+    check_series_continues(out, "resumed after SIGKILL")
+    return 0
 
 
 def main():
@@ -225,7 +344,7 @@ def main():
         # 2. SIGKILL once the second checkpoint is complete, then resume.
         prm = write_prm(base, killed, settings)
         p = subprocess.Popen(command(exe, prm, np))
-        state = os.path.join(killed, "checkpoint", "b", "state.txt")
+        state = os.path.join(killed, "checkpoint", "b", "state.bin")
         t0 = time.time()
         while not os.path.exists(state) and p.poll() is None:
             time.sleep(0.05)
@@ -251,6 +370,7 @@ def main():
             fail("the second run did not resume")
         if d > 1e-8 or a["n_steps"] != b["n_steps"]:
             fail("the resumed run does not reproduce the runout")
+        check_series_continues(killed, "SIGKILL + resume")
         # 3. SIGTERM: a checkpoint, exit code 4, then resumable.
         prm = write_prm(base, termed, settings)
         p = subprocess.Popen(command(exe, prm, np))
@@ -285,6 +405,9 @@ def main():
         if d > 1e-8 or a["n_steps"] != c["n_steps"]:
             fail("resuming after SIGTERM changed the run")
         return 0
+
+    if mode == "resume_checks":
+        return resume_checks(args)
 
     fail("unknown mode " + mode)
 

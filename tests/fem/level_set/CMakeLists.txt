@@ -1,21 +1,14 @@
 # Verification tests of the level set and the interface refinement
-# (label verification). Included from tests/fem/CMakeLists.txt, or from any
-# project that defines slump_setup_target and the slump_level_set target;
-# works with add_subdirectory() and with include() (paths are relative to
-# this file).
-include(GoogleTest)
-if(NOT TARGET GTest::gtest_main)
-  find_package(GTest REQUIRED)
-endif()
+# (label verification), added from tests/fem/CMakeLists.txt.
 add_executable(test_level_set ${CMAKE_CURRENT_LIST_DIR}/test_level_set.cc)
-target_link_libraries(test_level_set slump_level_set GTest::gtest_main)
+target_link_libraries(test_level_set slump_fem GTest::gtest_main)
 slump_setup_target(test_level_set)
 gtest_discover_tests(test_level_set TEST_PREFIX level_set.
   PROPERTIES LABELS verification)
 
 add_executable(test_interface_refinement
   ${CMAKE_CURRENT_LIST_DIR}/test_interface_refinement.cc)
-target_link_libraries(test_interface_refinement slump_level_set
+target_link_libraries(test_interface_refinement slump_fem
   GTest::gtest_main)
 slump_setup_target(test_interface_refinement)
 gtest_discover_tests(test_interface_refinement TEST_PREFIX level_set.

@@ -2,7 +2,7 @@
 
 // MPI (and p4est) start-up for the GoogleTest executables of the level-set
 // tests, which link GTest::gtest_main: a global test environment owns the
-// deal.II MPI_InitFinalize object (one TBB thread per rank, numerics.md).
+// deal.II MPI_InitFinalize object (one TBB thread per rank).
 
 #include <deal.II/base/mpi.h>
 

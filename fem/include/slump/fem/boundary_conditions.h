@@ -73,11 +73,6 @@ namespace slump::fem
     /// p_0(x, t) of an open boundary.
     double open_pressure(const dealii::Point<dim> &p, double time) const;
 
-    const std::vector<PeriodicPair> &periodic_pairs() const
-    {
-      return periodic;
-    }
-
   private:
     std::set<dealii::types::boundary_id> no_slip, free_slip, prescribed, open;
     std::vector<PeriodicPair>            periodic;

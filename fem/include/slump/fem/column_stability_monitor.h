@@ -5,8 +5,8 @@
 //
 // The regularised law (Eq. 10) never lets a loaded column be perfectly at
 // rest: below the yield criterion it is a fluid of viscosity eta_max and
-// creeps at a shear rate ~ stress / eta_max (numerics.md: the resolved
-// reference run of a stable column crept by ~0.005 H0 by t = 5). The
+// creeps at a shear rate ~ stress / eta_max (a resolved run of the
+// reference Basilisk code of a stable column crept by ~0.005 H0 by t = 5). The
 // criterion therefore compares the motion with thresholds well above
 // that creep and well below a collapse:
 //

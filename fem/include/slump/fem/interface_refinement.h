@@ -2,9 +2,9 @@
 
 // Adaptive mesh for the two-phase column: the whole granular phase and a band
 // around the interface at the finest level, the air coarsened to the minimum
-// level (numerics.md "Adaptive mesh": the Basilisk criterion that refines the
-// interface only left the column's bulk under-resolved and halved the
-// runout; the shear band lives inside the bulk).
+// level (the reference Basilisk code's criterion, which refines the
+// interface only, left the column's bulk under-resolved and halved the
+// runout; the shear band lives inside the bulk, doc/column.md).
 //
 // Criterion for an active cell K with nodal level-set values phi_i (a signed
 // distance, negative in the granular phase):

@@ -5,9 +5,9 @@
 // a batch of points, usually the quadrature points of one cell.
 //
 // The solver only sees this interface, so that a two-phase blend (granular
-// material and air weighted by a level-set indicator, issue 6) plugs in as
-// another MaterialModel without touching the assembly. The inputs carry an
-// optional phase indicator for that purpose.
+// material and air weighted by a level-set indicator, TwoPhaseMaterial)
+// plugs in as another MaterialModel without touching the assembly. The
+// inputs carry an optional phase indicator for that purpose.
 //
 // Models provided here:
 //   newtonian  constant density and viscosity;
@@ -94,10 +94,19 @@ namespace slump::fem
     /// Declare the subsection "Material model" with every model's entries.
     static void declare_parameters(dealii::ParameterHandler &prm);
 
-    /// Create the model selected in "Material model/Model".
+    /// Create the model selected in "Material model/Model". The mu(I) law
+    /// must give its grain diameter and yield stress as absolute values
+    /// here (its entries relative to a column need a column case).
     static std::unique_ptr<MaterialModel<dim>>
     create(dealii::ParameterHandler &prm);
   };
+
+  /// The mu(I) law of "Material model/mu(I)" with "Material model/Density"
+  /// (the one schema of the law, slump::MuIRheology's). Its entries
+  /// relative to a column (d/R0, l_c/H0) are left for the caller to resolve
+  /// (MuIRheology::resolve_relative_entries()). Throws BadInput naming the
+  /// entry.
+  slump::MuIRheology parse_mu_i_law(dealii::ParameterHandler &prm);
 
   template <int dim> class NewtonianMaterial : public MaterialModel<dim>
   {

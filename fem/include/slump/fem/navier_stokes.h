@@ -13,11 +13,11 @@
 //   (rho du/dt, v) + (rho u.grad u, v) + (2 eta D(u), D(v)) - (p, div v)
 //     - (q, div u) = (rho g + f, v) - <p_0 n, v>_open.
 //
-// The class is meant to be driven by an application (the verification
-// runs here, the two-phase column later): setup_dofs(), the initial state,
-// then solve_time_step() / advance() per step. The solution and the two
-// BDF history vectors are members exposed through history_vectors(), so
-// that mesh adaptation can transfer all of them
+// The class is driven by ContinuumProblem (continuum_problem.h) for every
+// case: setup_dofs(), the initial state, then per step extrapolate(),
+// solve() and advance(). The solution and the two BDF history vectors are
+// members exposed through history_vectors(), so that mesh adaptation and
+// checkpoints can transfer all of them
 // (parallel::distributed::SolutionTransfer) and call setup_dofs() again.
 
 #include <deal.II/base/conditional_ostream.h>
@@ -152,7 +152,7 @@ namespace slump::fem
       return dof_handler.n_dofs();
     }
 
-    /// Two-phase hook (issue 6): fills MaterialInputs::phase at the points
+    /// Two-phase hook: fills MaterialInputs::phase at the points
     /// of a quadrature on a cell before every material evaluation of the
     /// assembly and of kinetic_energy(). Unset: phase = 1 everywhere.
     using PhaseEvaluator = std::function<
@@ -162,10 +162,6 @@ namespace slump::fem
     void set_phase_evaluator(PhaseEvaluator evaluator)
     {
       phase_evaluator = std::move(evaluator);
-    }
-    const PhaseEvaluator &get_phase_evaluator() const
-    {
-      return phase_evaluator;
     }
 
   private:

@@ -2,15 +2,19 @@
 
 // Output of the continuum solver: fields as VTU (one .pvtu per output, a
 // .pvd index for ParaView) with velocity, pressure, strain rate
-// gamma_dot = sqrt(2 D:D), viscosity, inertial number and the MPI
-// partition; line profiles sampled from the finite-element solution (CSV);
-// and the errors against an exact solution.
+// gamma_dot = sqrt(2 D:D), viscosity, inertial number, phase, density and
+// the MPI partition; line profiles sampled from the finite-element solution
+// (CSV); and the errors against an exact solution.
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
+#include <deal.II/lac/trilinos_vector.h>
+
 #include <slump/fem/navier_stokes.h>
+
+#include <functional>
 
 #include <string>
 #include <utility>
@@ -18,37 +22,59 @@
 
 namespace slump::fem
 {
-  /// Create the run's output directory on rank 0 and share the outcome, so
-  /// that every rank stops together with the same BadInput naming `entry`
-  /// (e.g. "Output/Directory") when it cannot be created or written.
-  void prepare_output_directory_on_all_ranks(MPI_Comm           comm,
-                                             const std::string &directory,
-                                             const std::string &entry);
-
-  struct OutputParameters
+  /// Subsection "Output": the line along which the final solution is
+  /// sampled into profile.csv (single-phase runs).
+  struct ProfileParameters
   {
-    std::string         directory    = "output-fem";
-    unsigned int        interval     = 0;
-    bool                write_fields = true;
-    std::vector<double> profile_start, profile_end;
-    unsigned int        profile_points = 101;
+    std::vector<double> start, end; // empty: no profile
+    unsigned int        points = 101;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm, unsigned int dim);
   };
 
-  /// Writes solution-NNNN.pvtu (+ .vtu per rank) and solution.pvd.
+  /// The phase H at points of a cell of the flow's DoFHandler (the
+  /// two-phase column's level set); empty: H = 1 everywhere.
+  template <int dim>
+  using PhaseAtPoints = std::function<
+    void(const typename dealii::DoFHandler<dim>::active_cell_iterator &,
+         const std::vector<dealii::Point<dim>> &,
+         std::vector<double> &)>;
+
+  /// A field of another DoFHandler on the flow's triangulation, written
+  /// beside the flow's (the level set).
+  template <int dim> struct OutputField
+  {
+    const dealii::DoFHandler<dim>               *dof_handler;
+    const dealii::TrilinosWrappers::MPI::Vector *vector;
+    std::string                                  name;
+  };
+
+  /// Writes solution_NNNN.pvtu (+ .vtu per rank) and solution.pvd: the
+  /// velocity, the pressure, the fields the case adds, and the material's
+  /// strain rate gamma_dot = sqrt(2 D:D), viscosity, inertial number, phase
+  /// and density, and the MPI partition.
   template <int dim> class FieldWriter
   {
   public:
     explicit FieldWriter(const std::string &directory);
-    void write(const NavierStokesSolver<dim> &solver,
-               double                         time,
-               const std::string             &tag);
+    void write(const NavierStokesSolver<dim>       &solver,
+               double                               time,
+               const std::vector<OutputField<dim>> &extra,
+               const PhaseAtPoints<dim>            &phase);
+
+    /// The times written so far (in the checkpoint of a resumable run).
+    const std::vector<double> &times() const
+    {
+      return written;
+    }
+    /// Continue the series of a resumed run: the files of these times are
+    /// those solution_0000 ... of this directory.
+    void set_times(const std::vector<double> &times);
 
   private:
     std::string                                 directory;
-    unsigned int                                counter = 0;
+    std::vector<double>                         written;
     std::vector<std::pair<double, std::string>> records;
   };
 

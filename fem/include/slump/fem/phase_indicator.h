@@ -16,7 +16,7 @@
 // int_{-eps}^{eps} (H_eps - H_sharp) dphi = 0 (it is odd about phi = 0 with
 // respect to the sharp step), so that for a flat interface the smoothed area
 // equals the sharp one. The half-width eps is set in units of the finest cell
-// size (1-2 cells, numerics.md "Interface").
+// size (1-2 cells, as diffuse-interface solvers do).
 //
 // Blending (H = H_eps(phi)):
 //   rho = rho_air + (rho_g - rho_air) H                (always arithmetic),
