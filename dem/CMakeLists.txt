@@ -1,14 +1,17 @@
 # dem: the contact-dynamics (Moreau-Jean, NSGS) library for 2-D rigid disks
 # and walls, and the thin executable slump-dem.
 add_library(slump_dem
+  source/cases.cc
   source/checkpoint.cc
   source/column_experiment.cc
+  source/column_run.cc
   source/contact_graph.cc
   source/contact_law.cc
   source/disks.cc
   source/measures.cc
   source/nsgs.cc
   source/nsgs_simd.cc
+  source/preparation_store.cc
   source/rain_box.cc
   source/run_parameters.cc
   source/runner.cc
@@ -35,12 +38,10 @@ endif()
 
 add_executable(slump-dem apps/slump_dem.cc)
 target_link_libraries(slump-dem slump_dem)
-# Column/PNG runs this script when Column/Plot script is empty.
-target_compile_definitions(slump-dem PRIVATE
-  SLUMP_DEM_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_dem_column.py")
 slump_setup_target(slump-dem)
+install(TARGETS slump-dem RUNTIME DESTINATION bin)
 
-# Benchmark (issue 4), built with the project but not run by ctest:
+# Benchmark, built with the project but not run by ctest:
 # build-dir/dem/benchmark_dem_nsgs [N_DISKS] [SETTLE_TIME_S] [STEPS]
 add_executable(benchmark_dem_nsgs ${CMAKE_SOURCE_DIR}/benchmarks/dem_nsgs.cc)
 target_link_libraries(benchmark_dem_nsgs slump_dem)

@@ -1,10 +1,16 @@
-// Binary checkpoint of a Simulation. Layout: the 8 bytes "SLUMPDEM", a
-// uint32 format version, a uint64 payload length, the payload. The payload
-// holds everything a step reads that is not recomputed from it: time and
-// step, the disks, the walls, the rough contact list in its sweep order with
-// the impulses of the last step (warm start), the cohesion flags, the
-// generator state and the rebuild bookkeeping. A restart from it therefore
-// continues the uninterrupted trajectory bit for bit.
+// Checkpoint of a Simulation: the field "simulation" of a
+// slump::CheckpointRecord (magic "SLUMPDEM", format version
+// Simulation::checkpoint_version, a CRC-32 of the data; see
+// common/checkpoint_record.h). The field holds everything a step reads that
+// is not recomputed from it: time and step, the disks, the walls, the rough
+// contact list in its sweep order with the impulses of the last step (warm
+// start), the cohesion flags, the generator state and the rebuild
+// bookkeeping. A restart from it therefore continues the uninterrupted
+// trajectory bit for bit.
+
+#include <slump/common/byte_stream.h>
+#include <slump/common/checkpoint_record.h>
+#include <slump/common/errors.h>
 
 #include <slump/dem/simulation.h>
 
@@ -18,67 +24,8 @@ namespace slump::dem
 {
   namespace
   {
-    constexpr char magic[8] = {'S', 'L', 'U', 'M', 'P', 'D', 'E', 'M'};
-
-    struct Writer
-    {
-      std::string                bytes;
-      template <typename T> void put(const T &v)
-      {
-        static_assert(std::is_trivially_copyable_v<T>);
-        bytes.append(reinterpret_cast<const char *>(&v), sizeof(T));
-      }
-      template <typename T> void put(const std::vector<T> &v)
-      {
-        put<std::uint64_t>(v.size());
-        bytes.append(reinterpret_cast<const char *>(v.data()),
-                     v.size() * sizeof(T));
-      }
-      void put(const std::string &s)
-      {
-        put<std::uint64_t>(s.size());
-        bytes.append(s);
-      }
-    };
-
-    struct Reader
-    {
-      const std::string &bytes;
-      std::size_t        pos = 0;
-      const std::string &file;
-      void               need(std::size_t n) const
-      {
-        if (pos + n > bytes.size())
-          throw std::runtime_error("checkpoint '" + file
-                                   + "' is truncated or corrupt (record at "
-                                     "byte "
-                                   + std::to_string(pos)
-                                   + " runs past the end)");
-      }
-      template <typename T> T get()
-      {
-        need(sizeof(T));
-        T v;
-        std::memcpy(&v, bytes.data() + pos, sizeof(T));
-        pos += sizeof(T);
-        return v;
-      }
-      template <typename T> void get(std::vector<T> &v)
-      {
-        const auto n = get<std::uint64_t>();
-        need(n * sizeof(T));
-        v.resize(n);
-        std::memcpy(v.data(), bytes.data() + pos, n * sizeof(T));
-        pos += n * sizeof(T);
-      }
-      void get(std::string &s)
-      {
-        const auto n = get<std::uint64_t>();
-        need(n);
-        s.assign(bytes.data() + pos, n);
-        pos += n;
-      }
-    };
+    using Writer = slump::ByteWriter;
+    using Reader = slump::ByteReader;
 
     template <typename IO> void disks_io(IO &io, Disks &d)
     {
@@ -92,8 +39,7 @@ namespace slump::dem
     }
   } // namespace
 
-  void Simulation::write_checkpoint(const std::string         &file_name,
-                                    const std::vector<double> &extra) const
+  void Simulation::write_checkpoint(slump::CheckpointRecord &record) const
   {
     Writer w;
     w.put(current_time);
@@ -142,54 +88,32 @@ namespace slump::dem
     for (unsigned k = 0; k < 3; ++k)
       w.put(g.n_colours[k]);
     w.put(stats);
-    w.put(extra);
+    record.set_bytes("simulation", w.bytes);
+  }
 
-    std::string out(magic, 8);
-    Writer      header;
-    header.put(checkpoint_version);
-    header.put<std::uint64_t>(w.bytes.size());
-    out += header.bytes + w.bytes;
-    // Through a temporary file: an interrupted write leaves the old one.
-    const std::string tmp = file_name + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      f.write(out.data(), std::streamsize(out.size()));
-      if (!f)
-        throw std::runtime_error("cannot write checkpoint '" + tmp + "'");
-    }
-    if (std::rename(tmp.c_str(), file_name.c_str()) != 0)
-      throw std::runtime_error("cannot rename checkpoint '" + tmp + "' to '"
-                               + file_name + "'");
+  void Simulation::write_checkpoint(const std::string         &file_name,
+                                    const std::vector<double> &extra) const
+  {
+    slump::CheckpointRecord record(checkpoint_magic, checkpoint_version);
+    write_checkpoint(record);
+    record.set("extra", extra);
+    record.write(file_name);
   }
 
   std::vector<double> Simulation::read_checkpoint(const std::string &file_name)
   {
-    std::ifstream f(file_name, std::ios::binary);
-    if (!f)
-      throw std::runtime_error("cannot open checkpoint '" + file_name + "'");
-    std::stringstream buffer;
-    buffer << f.rdbuf();
-    const std::string bytes = buffer.str();
-    if (bytes.size() < 8 || std::memcmp(bytes.data(), magic, 8) != 0)
-      throw std::runtime_error("checkpoint '" + file_name
-                               + "' is not a slump-dem checkpoint (no "
-                                 "SLUMPDEM header)");
-    Reader     r{bytes, 8, file_name};
-    const auto version = r.get<std::uint32_t>();
-    if (version != checkpoint_version)
-      throw std::runtime_error(
-        "checkpoint '" + file_name + "' has format version "
-        + std::to_string(version) + ", this slump-dem reads version "
-        + std::to_string(checkpoint_version));
-    const auto length = r.get<std::uint64_t>();
-    if (bytes.size() - r.pos != length)
-      throw std::runtime_error("checkpoint '" + file_name
-                               + "' is truncated or corrupt: "
-                               + std::to_string(bytes.size() - r.pos)
-                               + " bytes of data, the header "
-                                 "announces "
-                               + std::to_string(length));
+    const auto record = slump::CheckpointRecord::read(file_name,
+                                                      checkpoint_magic,
+                                                      checkpoint_version);
+    read_checkpoint(record, file_name);
+    return record.has("extra") ? record.reals("extra") : std::vector<double>();
+  }
 
+  void Simulation::read_checkpoint(const slump::CheckpointRecord &record,
+                                   const std::string             &file_name)
+  {
+    const std::string &bytes = record.bytes("simulation");
+    Reader             r{bytes, 0, file_name};
     current_time        = r.get<double>();
     n_steps             = r.get<std::uint64_t>();
     cohesion_on         = r.get<std::uint8_t>();
@@ -236,16 +160,14 @@ namespace slump::dem
     for (unsigned k = 0; k < 3; ++k)
       g.n_colours[k] = r.get<unsigned>();
     stats = r.get<RunStatistics>();
-    std::vector<double> extra;
-    r.get(extra);
     if (r.pos != bytes.size())
-      throw std::runtime_error("checkpoint '" + file_name
-                               + "' is corrupt: trailing bytes");
+      throw slump::BadInput("checkpoint '" + file_name
+                            + "' is corrupt: trailing bytes");
     const std::size_t n = sys.disks.size();
     for (auto *v : sys.disks.fields())
       if (v->size() != n)
-        throw std::runtime_error("checkpoint '" + file_name
-                                 + "' is corrupt: disk arrays differ in size");
+        throw slump::BadInput("checkpoint '" + file_name
+                              + "' is corrupt: disk arrays differ in size");
     // The contact list must refer to existing disks and walls.
     const std::size_t np = g.a.size();
     bool              ok = g.slot_of.size() == (np ? n : g.slot_of.size());
@@ -261,10 +183,9 @@ namespace slump::dem
     for (const auto s : g.slot_of)
       ok = ok && s < n;
     if (!ok)
-      throw std::runtime_error("checkpoint '" + file_name
-                               + "' is corrupt: its contact list does not "
-                                 "match its disks and walls");
+      throw slump::BadInput("checkpoint '" + file_name
+                            + "' is corrupt: its contact list does not "
+                              "match its disks and walls");
     diagnostics = StepDiagnostics();
-    return extra;
   }
 } // namespace slump::dem

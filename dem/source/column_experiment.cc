@@ -3,18 +3,10 @@
 #include <slump/dem/column_experiment.h>
 #include <slump/dem/measures.h>
 
-#include <sys/file.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fcntl.h>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace slump::dem
 {
@@ -109,8 +101,8 @@ namespace slump::dem
     prm.declare_entry("Plot script",
                       "",
                       dealii::Patterns::Anything(),
-                      "The plot script; empty: scripts/plot_dem_column.py "
-                      "of the source tree slump-dem was built from.");
+                      "The plot script; empty: plot_dem_column.py as "
+                      "installed next to slump-dem (share/slump/).");
     prm.declare_entry("Python",
                       "/usr/bin/python3",
                       dealii::Patterns::Anything(),
@@ -545,121 +537,5 @@ namespace slump::dem
             {"Column/Minimum preparation time", c.min_preparation_time},
             {"Column/Maximum preparation time", c.max_preparation_time},
             {"Column/Settle time", c.settle_time}};
-  }
-
-  PreparationStore::PreparationStore(
-    const std::string                                 &path,
-    const std::vector<std::pair<std::string, double>> &k,
-    const ColumnParameters                            &column,
-    const std::uint64_t                                seed)
-      : key(k)
-  {
-    file_name = path;
-    if (!path.empty() && path.back() == '/')
-    {
-      // FNV-1a over the key's values: one directory holds the preparations
-      // of any sizes and parameters side by side.
-      std::uint64_t h = 1469598103934665603ULL;
-      for (const auto &e : key)
-      {
-        unsigned char b[sizeof(double)];
-        std::memcpy(b, &e.second, sizeof(double));
-        for (const unsigned char c : b)
-          h = (h ^ c) * 1099511628211ULL;
-      }
-      std::ostringstream n;
-      n << path << "column_H" << column.height_over_d << "_R"
-        << column.half_width_over_d << "_seed" << seed << "_" << std::hex
-        << (h & 0xffffffffULL) << ".prep";
-      file_name = n.str();
-    }
-    const auto      dir = std::filesystem::path(file_name).parent_path();
-    std::error_code ec;
-    if (!dir.empty())
-      std::filesystem::create_directories(dir, ec);
-  }
-
-  PreparationStore::~PreparationStore()
-  {
-    unlock();
-  }
-
-  void PreparationStore::unlock()
-  {
-    if (lock_fd >= 0)
-    {
-      flock(lock_fd, LOCK_UN);
-      close(lock_fd);
-      lock_fd = -1;
-    }
-  }
-
-  bool PreparationStore::acquire(std::ostream &log)
-  {
-    const std::string lock = file_name + ".lock";
-    lock_fd                = open(lock.c_str(), O_CREAT | O_RDWR, 0644);
-    if (lock_fd < 0)
-      throw std::runtime_error("cannot create the lock file '" + lock
-                               + "': " + std::strerror(errno));
-    if (flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
-    {
-      log << "Column: waiting for another run preparing " << file_name << "\n";
-      while (flock(lock_fd, LOCK_EX) != 0)
-        if (errno != EINTR)
-          throw std::runtime_error("cannot lock '" + lock
-                                   + "': " + std::strerror(errno));
-    }
-    // Locked: the file is complete if it exists (written by a rename).
-    if (std::filesystem::exists(file_name))
-      return true;
-    log << "Column: no prepared column in " << file_name << ", preparing it\n";
-    return false;
-  }
-
-  std::vector<double> PreparationStore::load(Simulation &sim)
-  {
-    std::vector<double> extra;
-    try
-    {
-      extra = sim.read_checkpoint(file_name);
-    }
-    catch (...)
-    {
-      unlock();
-      throw;
-    }
-    unlock();
-    const std::string what = "Column/Preparation file '" + file_name + "': ";
-    if (extra.size() < 1 || extra[0] != double(key.size())
-        || extra.size() < 1 + key.size())
-      throw std::runtime_error(what
-                               + "not a prepared column of this "
-                                 "slump-dem (delete it to prepare "
-                                 "again)");
-    for (std::size_t k = 0; k < key.size(); ++k)
-      if (extra[1 + k] != key[k].second)
-      {
-        std::ostringstream m;
-        m.precision(17);
-        m << what << "prepared with " << key[k].first << " = " << extra[1 + k]
-          << ", this run has " << key[k].second
-          << ": name another file (or a directory ending in '/') or delete "
-             "it";
-        throw std::runtime_error(m.str());
-      }
-    return std::vector<double>(extra.begin() + 1 + key.size(), extra.end());
-  }
-
-  void PreparationStore::save(const Simulation          &sim,
-                              const std::vector<double> &state)
-  {
-    std::vector<double> extra = {double(key.size())};
-    for (const auto &e : key)
-      extra.push_back(e.second);
-    extra.insert(extra.end(), state.begin(), state.end());
-    // write_checkpoint goes through FILE.tmp and a rename; the lock keeps
-    // other runs from writing the same temporary file.
-    sim.write_checkpoint(file_name, extra);
-    unlock();
   }
 } // namespace slump::dem

@@ -1,32 +1,28 @@
-#include <slump/common/application.h>
+#include <slump/common/checkpoint_record.h>
+#include <slump/common/errors.h>
 #include <slump/common/run_io.h>
+#include <slump/common/signal_guard.h>
 
 #include <slump/dem/measures.h>
 #include <slump/dem/runner.h>
 #include <slump/dem/vtu_output.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 namespace slump::dem
 {
-  namespace
-  {
-    std::atomic<int> received_signal{0};
-    extern "C" void  on_signal(int s)
-    {
-      received_signal = s;
-    }
-  } // namespace
-
-  Runner::Runner(const RunParameters &p, std::ostream &out)
+  Runner::Runner(const RunParameters       &p,
+                 const slump::Fingerprint  &fingerprint,
+                 const slump::ResumePolicy &resume_policy,
+                 std::ostream              &out)
       : prm(p)
+      , input(fingerprint)
+      , policy(resume_policy)
       , log(out)
   {
-    prepare_output_directory(prm.output.directory);
   }
 
   std::string Runner::checkpoint_path() const
@@ -34,84 +30,107 @@ namespace slump::dem
     return prm.output.directory + "/" + prm.checkpoint.file_name;
   }
 
+  namespace
+  {
+    // The output directory as a checkpoint records it.
+    std::string canonical_directory(const std::string &directory)
+    {
+      std::error_code error;
+      const auto path = std::filesystem::weakly_canonical(directory, error);
+      return error ? directory : path.string();
+    }
+  } // namespace
+
   void Runner::restart(Simulation &sim)
   {
-    if (prm.checkpoint.restart_file.empty())
+    const std::string &file = prm.checkpoint.restart_file;
+    if (file.empty())
       return;
-    std::vector<double> extra;
     try
     {
-      extra = sim.read_checkpoint(prm.checkpoint.restart_file);
+      const auto record
+        = slump::CheckpointRecord::read(file,
+                                        Simulation::checkpoint_magic,
+                                        Simulation::checkpoint_version);
+      policy.check(record.fingerprint,
+                   input,
+                   "'" + file + "' was written",
+                   "Restart from a checkpoint of this input, or list the "
+                   "entries that may change in Checkpoint/Allow changed "
+                   "entries.");
+      sim.read_checkpoint(record, file);
+      next_vtu           = record.real("next VTU time");
+      next_checkpoint    = record.real("next checkpoint time");
+      previous_wall_time = record.real("wall time");
+      vtu_times          = record.reals("VTU times");
+      case_state         = record.reals("case state");
+      // The series (steps.csv, the VTU files) go on where the checkpoint
+      // was written; a restart elsewhere starts them anew.
+      same_directory = record.bytes("output directory")
+                       == canonical_directory(prm.output.directory);
+      if (!same_directory)
+        vtu_times.clear();
     }
-    catch (const std::runtime_error &e)
+    catch (const slump::BadInput &e)
     {
       throw BadInput(std::string("Checkpoint/Restart file: ") + e.what());
     }
-    // extra: next VTU time, next checkpoint time, wall time so far, the
-    // number of VTU times and the times, then the case's own state.
-    if (extra.size() < 4 || extra.size() < 4 + std::size_t(extra[3]))
-      throw BadInput("Checkpoint/Restart file: '" + prm.checkpoint.restart_file
-                     + "' lacks the run counters of slump-dem");
-    next_vtu           = extra[0];
-    next_checkpoint    = extra[1];
-    previous_wall_time = extra[2];
-    const auto n_vtu   = std::size_t(extra[3]);
-    vtu_times.assign(extra.begin() + 4, extra.begin() + 4 + n_vtu);
-    case_state.assign(extra.begin() + 4 + n_vtu, extra.end());
     restarted = true;
-    log << "Restarted from " << prm.checkpoint.restart_file
-        << " at t = " << sim.time() << " s, step " << sim.step_number() << "\n";
+    log << "Restarted from " << file << " at t = " << sim.time() << " s, step "
+        << sim.step_number() << "\n";
+  }
+
+  void Runner::save(const Simulation &sim, const double wall) const
+  {
+    slump::CheckpointRecord record(Simulation::checkpoint_magic,
+                                   Simulation::checkpoint_version);
+    record.fingerprint = input;
+    sim.write_checkpoint(record);
+    record.set("next VTU time", next_vtu);
+    record.set("next checkpoint time", next_checkpoint);
+    record.set("wall time", previous_wall_time + wall);
+    record.set("VTU times", vtu_times);
+    record.set_bytes("output directory",
+                     canonical_directory(prm.output.directory));
+    record.set("case state",
+               save_case_state ? save_case_state() : std::vector<double>());
+    record.write(checkpoint_path());
   }
 
   bool Runner::run(Simulation                              &sim,
                    const std::function<bool(Simulation &)> &stop)
   {
-    const auto   start = std::chrono::steady_clock::now();
-    const double h     = sim.parameters().time_step;
-    CsvWriter    csv(prm.output.directory + "/steps.csv",
+    const auto        start = std::chrono::steady_clock::now();
+    const double      h     = sim.parameters().time_step;
+    const std::string steps = prm.output.directory + "/steps.csv";
+    // A restart continues the series from its checkpoint: the rows an
+    // interrupted run wrote after it go.
+    if (same_directory)
+      truncate_csv(steps, "step", double(sim.step_number()));
+    CsvWriter csv(steps,
                   {"step",
-                      "time",
-                      "kinetic_energy",
-                      "contacts",
-                      "compressive",
-                      "tensile",
-                      "sliding",
-                      "cohesive",
-                      "sweeps",
-                      "residual",
-                      "converged"},
-                  restarted);
-    VtuOutput    vtu(prm.output.directory);
-    vtu.set_times(vtu_times);
+                   "time",
+                   "kinetic_energy",
+                   "contacts",
+                   "compressive",
+                   "tensile",
+                   "sliding",
+                   "cohesive",
+                   "sweeps",
+                   "residual",
+                   "converged"},
+                  same_directory);
+    VtuOutput vtu(prm.output.directory);
+    vtu.continue_series(vtu_times);
     ProgressReporter progress(prm.end_time, prm.output.progress_interval, &log);
+    const slump::SignalGuard signals;
 
-    auto save = [&]()
+    // The VTU times and the clock go into every checkpoint.
+    auto checkpoint = [&]()
     {
-      std::vector<double> extra = {next_vtu,
-                                   next_checkpoint,
-                                   previous_wall_time + wall_time,
-                                   double(vtu.times().size())};
-      extra.insert(extra.end(), vtu.times().begin(), vtu.times().end());
-      if (save_case_state)
-      {
-        const std::vector<double> own = save_case_state();
-        extra.insert(extra.end(), own.begin(), own.end());
-      }
-      sim.write_checkpoint(checkpoint_path(), extra);
+      vtu_times = vtu.times();
+      save(sim, wall_time);
     };
-    received_signal = 0;
-    auto old_int    = std::signal(SIGINT, on_signal);
-    auto old_term   = std::signal(SIGTERM, on_signal);
-    struct Restore
-    {
-      decltype(old_int) i, t;
-      ~Restore()
-      {
-        std::signal(SIGINT, i);
-        std::signal(SIGTERM, t);
-      }
-    } restore{old_int, old_term};
-
     if (prm.output.vtu_interval > 0. && vtu.times().empty())
     {
       vtu.write(sim);
@@ -152,12 +171,12 @@ namespace slump::dem
         if (prm.output.vtu_interval > 0.
             && (vtu.times().empty() || vtu.times().back() != sim.time()))
           vtu.write(sim);
-        save();
+        checkpoint();
       }
       std::ostringstream extra;
       extra << "contacts " << dg.contacts << ", sweeps " << dg.sweeps;
       progress.update(sim.time(), sim.step_number(), h, false, extra.str());
-      if (received_signal != 0)
+      if (signals.received() != 0)
       {
         interrupted = true;
         break;
@@ -171,7 +190,7 @@ namespace slump::dem
     if (prm.output.vtu_interval > 0.
         && (vtu.times().empty() || vtu.times().back() != sim.time()))
       vtu.write(sim);
-    save();
+    checkpoint();
     const auto &st = sim.statistics();
     log << std::setprecision(4) << "\nTiming (this process, " << wall_time
         << " s wall): detection " << st.detection_time << " s, solve "
@@ -181,7 +200,7 @@ namespace slump::dem
         << (st.solve_time > 0. ? st.updates / st.solve_time : 0.)
         << " contact updates/s\n";
     if (interrupted)
-      log << "Interrupted by signal " << received_signal
+      log << "Interrupted by signal " << signals.received()
           << ": checkpoint written to " << checkpoint_path() << "\n";
     return !interrupted;
   }

@@ -154,6 +154,18 @@ namespace slump::dem
     write_pvd("contacts");
   }
 
+  void VtuOutput::continue_series(const std::vector<double> &times)
+  {
+    written.clear();
+    for (std::size_t k = 0; k < times.size(); ++k)
+    {
+      if (!std::ifstream(directory + "/" + numbered("particles", k))
+          || !std::ifstream(directory + "/" + numbered("contacts", k)))
+        break;
+      written.push_back(times[k]);
+    }
+  }
+
   void VtuOutput::write_pvd(const std::string &stem) const
   {
     std::ostringstream out;

@@ -47,31 +47,97 @@ set_tests_properties(dem_example_rain_box PROPERTIES
 set_tests_properties(dem_example_rain_box_check PROPERTIES
   LABELS verification FIXTURES_REQUIRED dem_example)
 
-# Restart from the example's checkpoint and run on to 1.05 s.
+# Restart from the example's checkpoint (into another directory) and run on
+# to 1.05 s: the example's input with a longer end time, allowed.
 file(WRITE ${DEM_OUT}/restart.prm
+  "include ${CMAKE_SOURCE_DIR}/parameter_files/dem_rain_box.prm\n"
   "set End time = 1.05\n"
-  "subsection Contact law\n  set Bond number = 10\n"
-  "  set Cohesion start time = 0.8\n"
-  "  set Cohesion only for existing contacts = true\nend\n"
   "subsection Output\n  set Directory = ${DEM_OUT}/restart\nend\n"
   "subsection Checkpoint\n  set Restart file = "
-  "${DEM_EXAMPLE_DIR}/output-dem-rain-box/checkpoint.bin\nend\n")
+  "${DEM_EXAMPLE_DIR}/output-dem-rain-box/checkpoint.bin\n"
+  "  set Allow changed entries = End time\nend\n")
 add_test(NAME dem_restart_from_example
   COMMAND $<TARGET_FILE:slump-dem> ${DEM_OUT}/restart.prm)
 set_tests_properties(dem_restart_from_example PROPERTIES
   LABELS verification FIXTURES_REQUIRED dem_example
   PASS_REGULAR_EXPRESSION "Restarted from .* at t = 1 s, step 5000")
 
-# Truncated and wrong-version checkpoints made from the example's.
+# Two more restarts into that directory, from a copy of its checkpoint
+# (t = 1.05 s, step 5250): on to 1.1 s, then from the copy again, older than
+# the series now: steps.csv must hold steps 5001-5500 once each.
+add_test(NAME dem_restart_keep_older
+  COMMAND ${CMAKE_COMMAND} -E copy ${DEM_OUT}/restart/checkpoint.bin
+          ${DEM_OUT}/restart/older.bin)
+file(WRITE ${DEM_OUT}/restart_older.prm
+  "include ${CMAKE_SOURCE_DIR}/parameter_files/dem_rain_box.prm\n"
+  "set End time = 1.1\n"
+  "subsection Output\n  set Directory = ${DEM_OUT}/restart\nend\n"
+  "subsection Checkpoint\n  set Restart file = ${DEM_OUT}/restart/older.bin\n"
+  "  set Allow changed entries = End time\nend\n")
+add_test(NAME dem_restart_on COMMAND $<TARGET_FILE:slump-dem>
+  ${DEM_OUT}/restart_older.prm)
+add_test(NAME dem_restart_from_older COMMAND $<TARGET_FILE:slump-dem>
+  ${DEM_OUT}/restart_older.prm)
+add_test(NAME dem_restart_series_once
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_restart_series.py
+          ${DEM_OUT}/restart 5001 5500)
+set_tests_properties(dem_restart_from_example PROPERTIES
+  FIXTURES_SETUP dem_restarted)
+set_tests_properties(dem_restart_keep_older PROPERTIES
+  FIXTURES_REQUIRED dem_restarted FIXTURES_SETUP dem_restart_older)
+set_tests_properties(dem_restart_on PROPERTIES
+  FIXTURES_REQUIRED dem_restart_older FIXTURES_SETUP dem_restart_on)
+set_tests_properties(dem_restart_from_older PROPERTIES
+  FIXTURES_REQUIRED dem_restart_on FIXTURES_SETUP dem_restart_from_older)
+set_tests_properties(dem_restart_series_once PROPERTIES
+  FIXTURES_REQUIRED dem_restart_from_older)
+set_tests_properties(dem_restart_keep_older dem_restart_on
+  dem_restart_from_older dem_restart_series_once PROPERTIES LABELS unit)
+
+# A restart file is used only by the input that wrote it: the example's
+# checkpoint with another friction coefficient, and a column's checkpoint
+# in the rain-box case, are refused (exit code 2) naming the entries with
+# both values.
+file(WRITE ${DEM_OUT}/restart_other_friction.prm
+  "include ${CMAKE_SOURCE_DIR}/parameter_files/dem_rain_box.prm\n"
+  "subsection Contact law\n  set Friction = 0.3\nend\n"
+  "subsection Output\n  set Directory = ${DEM_OUT}/other_friction\nend\n"
+  "subsection Checkpoint\n  set Restart file = "
+  "${DEM_EXAMPLE_DIR}/output-dem-rain-box/checkpoint.bin\nend\n")
+add_test(NAME dem_restart_other_friction_refused
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_SOURCE_DIR}/tests/expect_failure.py
+          --code 2 --no-file ${DEM_OUT}/other_friction/summary.json
+          "Restart file: .*written with other parameters: Contact law/Friction = 0.5 there, 0.3 here"
+          -- $<TARGET_FILE:slump-dem> ${DEM_OUT}/restart_other_friction.prm)
+set_tests_properties(dem_restart_other_friction_refused PROPERTIES
+  LABELS unit FIXTURES_REQUIRED dem_example)
+file(WRITE ${DEM_OUT}/restart_rain_box_from_column.prm
+  "include ${CMAKE_SOURCE_DIR}/parameter_files/dem_rain_box.prm\n"
+  "subsection Output\n  set Directory = ${DEM_OUT}/rain_box_from_column\nend\n"
+  "subsection Checkpoint\n  set Restart file = "
+  "${DEM_OUT}/column_bond150_part/checkpoint.bin\nend\n")
+add_test(NAME dem_restart_other_case_refused
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_SOURCE_DIR}/tests/expect_failure.py
+          --code 2 --no-file ${DEM_OUT}/rain_box_from_column/summary.json
+          "Restart file: .*Case = column there, rain box here"
+          -- $<TARGET_FILE:slump-dem> ${DEM_OUT}/restart_rain_box_from_column.prm)
+set_tests_properties(dem_restart_other_case_refused PROPERTIES
+  LABELS validation FIXTURES_REQUIRED dem_column_bond150_part)
+
+# Truncated, wrong-version and corrupted (bytes flipped inside the data)
+# checkpoints made from the example's: refused (exit code 2) naming the file
+# and the damage, never resumed.
 add_test(NAME dem_make_bad_checkpoints
   COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_bad_checkpoints.py
           ${DEM_EXAMPLE_DIR}/output-dem-rain-box/checkpoint.bin
-          ${DEM_OUT}/truncated.bin ${DEM_OUT}/wrong_version.bin)
+          ${DEM_OUT}/truncated.bin ${DEM_OUT}/wrong_version.bin
+          ${DEM_OUT}/flipped.bin)
 set_tests_properties(dem_make_bad_checkpoints PROPERTIES
   LABELS unit FIXTURES_REQUIRED dem_example FIXTURES_SETUP dem_bad_checkpoints)
 set(regex_truncated "truncated")
 set(regex_wrong_version "format version 99")
-foreach(name truncated wrong_version)
+set(regex_flipped "corrupt: its data do not match their checksum")
+foreach(name truncated wrong_version flipped)
   set(regex "${regex_${name}}")
   file(WRITE ${DEM_OUT}/restart_${name}.prm
     "subsection Output\n  set Directory = ${DEM_OUT}/bad_${name}\nend\n"

@@ -61,7 +61,7 @@ namespace slump::dem
     // A PNG of the column at the release and at the end
     // (scripts/plot_dem_column.py, run with python at the end of the run).
     bool        write_png = false;
-    std::string plot_script; // empty: the script of the source tree
+    std::string plot_script; // empty: the one installed next to slump-dem
     std::string python = "/usr/bin/python3";
 
     static void declare_parameters(dealii::ParameterHandler &prm);
@@ -162,43 +162,4 @@ namespace slump::dem
                   const RainBoxParameters    &rain,
                   const SimulationParameters &simulation);
 
-  /// A prepared column in a file shared by concurrent runs (a study over
-  /// Bond numbers): acquire() takes an exclusive lock on FILE.lock (flock,
-  /// released by the kernel if the process dies) so that one run prepares
-  /// while the others wait, then reuse its file. The file is a checkpoint
-  /// whose extra data are the key and the experiment's state, written
-  /// through a temporary file and a rename.
-  class PreparationStore
-  {
-  public:
-    PreparationStore(const std::string                                 &path,
-                     const std::vector<std::pair<std::string, double>> &key,
-                     const ColumnParameters                            &column,
-                     std::uint64_t                                      seed);
-    ~PreparationStore();
-    PreparationStore(const PreparationStore &)            = delete;
-    PreparationStore &operator=(const PreparationStore &) = delete;
-
-    /// Lock (waiting for a run that is preparing the same file); true when
-    /// the file exists and should be loaded, false when this run prepares
-    /// it (the lock is then held until save()).
-    bool acquire(std::ostream &log);
-    /// Read the file into the simulation and return the experiment state;
-    /// throws std::runtime_error naming the entry that does not match.
-    /// Releases the lock.
-    std::vector<double> load(Simulation &simulation);
-    /// Write the prepared column (atomically) and release the lock.
-    void save(const Simulation &simulation, const std::vector<double> &state);
-
-    const std::string &file() const
-    {
-      return file_name;
-    }
-
-  private:
-    void                                        unlock();
-    std::string                                 file_name;
-    std::vector<std::pair<std::string, double>> key;
-    int                                         lock_fd = -1;
-  };
 } // namespace slump::dem

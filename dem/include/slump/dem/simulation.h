@@ -25,6 +25,11 @@
 #include <string>
 #include <vector>
 
+namespace slump
+{
+  class CheckpointRecord;
+}
+
 namespace slump::dem
 {
   /// Figures of one step.
@@ -158,17 +163,23 @@ namespace slump::dem
     /// normal impulse (coordination), walls included.
     std::vector<unsigned> loaded_contacts_per_disk() const;
 
-    /// Write the whole state to a binary file (version header). `extra`
-    /// is stored with it for the caller (e.g. the output counters).
-    void write_checkpoint(const std::string         &file_name,
-                          const std::vector<double> &extra = {}) const;
+    /// The whole state as the field "simulation" of @p record
+    /// (common/checkpoint_record.h), and back from it (@p source names the
+    /// file in messages); a restart continues bit for bit. Reading throws
+    /// slump::BadInput when the state does not fit together.
+    void write_checkpoint(slump::CheckpointRecord &record) const;
+    void read_checkpoint(const slump::CheckpointRecord &record,
+                         const std::string             &source);
 
-    /// Replace the state by a checkpoint's; returns its `extra`. Throws
-    /// std::runtime_error naming the file for a missing, truncated or
-    /// wrong-version file.
+    /// The same to and from a file of its own, with `extra` stored beside
+    /// the state for the caller. Reading throws slump::BadInput naming the
+    /// file for a missing, truncated, corrupted or wrong-version file.
+    void                write_checkpoint(const std::string         &file_name,
+                                         const std::vector<double> &extra = {}) const;
     std::vector<double> read_checkpoint(const std::string &file_name);
 
-    static constexpr std::uint32_t checkpoint_version = 1;
+    static constexpr std::uint32_t checkpoint_version = 2;
+    static constexpr const char   *checkpoint_magic   = "SLUMPDEM";
 
   private:
     void switch_cohesion_on();

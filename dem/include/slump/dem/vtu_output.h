@@ -29,7 +29,7 @@ namespace slump::dem
     /// Write both files for the current state and rewrite the PVD indexes.
     void write(const Simulation &simulation);
 
-    /// Output times written so far (restored after a restart).
+    /// Output times written so far (kept in a checkpoint).
     const std::vector<double> &times() const
     {
       return written;
@@ -38,6 +38,12 @@ namespace slump::dem
     {
       written = std::move(t);
     }
+
+    /// After a restart: continue the series of @p times (a checkpoint's)
+    /// as far as its files are in this directory, so that the PVD indexes
+    /// list only files that exist (a restart into another directory starts
+    /// a new series).
+    void continue_series(const std::vector<double> &times);
 
   private:
     std::string         directory;
