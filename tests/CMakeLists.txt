@@ -1,10 +1,9 @@
 # ctest suite. Labels: unit (pure functions), verification (exact solutions,
 # convergence orders), validation (the paper's results at reduced size).
-#
-# slump_add_prm_test(NAME <name> EXE <target> PRM <file> [LABELS ...]
-#                    [CHECK <python script> [args]] [WILL_FAIL] [REGEX ...])
-# runs an executable on a .prm file in its own output directory; a CHECK
-# script (tests/check_*.py) then asserts the physical numbers of the run.
+# Each module's tests are in tests/<module>/: executables run on .prm files
+# in their own output directories under SLUMP_TEST_OUTPUT, and check scripts
+# (python) assert the physical numbers of the runs; bad input goes through
+# tests/expect_failure.py.
 set(SLUMP_TEST_OUTPUT ${CMAKE_BINARY_DIR}/test_output)
 file(MAKE_DIRECTORY ${SLUMP_TEST_OUTPUT})
 
