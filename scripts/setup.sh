@@ -21,6 +21,7 @@ packages=(
   libeigen3-dev libmetis-dev libgtest-dev
   libopenblas0-serial # 1.5-3x faster sparse direct solves than ref. BLAS
   python3 python3-matplotlib python3-numpy
+  python3-distributed python3-dask  # Dask: the study driver's engine
 )
 
 install_packages() {

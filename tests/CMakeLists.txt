@@ -16,11 +16,27 @@ if(TARGET slump_fem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
 
-# The study driver (scripts/slump_study.py) on a stand-in solver with a known
-# boundary: grid, resume, bisection to tolerance, boundary fit.
-add_test(NAME study.driver
-  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_driver.py)
-set_tests_properties(study.driver PROPERTIES LABELS unit)
+# The study driver (scripts/slump_study.py, on Dask) with a stand-in solver
+# (tests/scripts/fake_solver.py, known boundary H0/d = 0.45 Bond), each on a
+# local cluster of 2 workers:
+#   study.driver      grid, resume, bisection to tolerance, derived entries,
+#                     2-core cases one at a time, boundary fit
+#   study.reuse       a case is reused only for the same expanded input and
+#                     executable (base, include, executable, summary edited)
+#   study.safety      --validate refuses a study, a second invocation is
+#                     refused, unknown Executable, failures reported, no Dask,
+#                     --help examples exist
+#   study.interrupt   Ctrl-C stops the study (checkpoints, exit 4), a rerun
+#                     resumes; an edited study does not resume
+# and on a real dask-scheduler with two dask-workers on 127.0.0.1:
+#   study.cluster_faults  a killed worker's case re-run once, Ctrl-C cancels
+#                     the queued cases, 2-core cases refused on 1-core workers
+foreach(name driver reuse safety interrupt cluster_faults)
+  add_test(NAME study.${name}
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_${name}.py)
+  set_tests_properties(study.${name} PROPERTIES LABELS unit PROCESSORS 2
+    TIMEOUT 600)
+endforeach()
 
 # A two-run continuum study through the driver (stable and collapsing
 # columns at reduced resolution, their verdicts and the Fig. 6 plot).

@@ -1,64 +1,64 @@
 #!/usr/bin/python3
-"""Unit test of the study driver: a grid study runs every case, a rerun
-reuses them all (resumable), a bisection brackets a known threshold to its
-tolerance, and the Fig. 10 boundary fit recovers a known slope."""
+"""Unit test of the study driver on the stand-in solver (boundary H0/d =
+0.45 Bond): a grid study runs every case once and a rerun reuses them all;
+a bisection brackets the known threshold to its tolerance; derived entries
+and study variables are computed per case; a case needing two cores never
+shares the two cores of this machine with another; the Fig. 10 boundary
+fit recovers a known slope."""
 import csv
 import json
 import os
-import shutil
-import subprocess
+import random
 import sys
-import tempfile
 
-here = os.path.dirname(os.path.abspath(__file__))
-scripts = os.path.join(here, "..", "..", "scripts")
-sys.path.insert(0, scripts)
+from fake_study import GRID, Work, check, run, runs
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..",
+                                "scripts"))
 import slump_figures  # noqa: E402
 
-work = tempfile.mkdtemp(prefix="slump_study_test_")
-fake = os.path.join(here, "fake_solver.py")
+
+def rows_of(out):
+    return list(csv.DictReader(open(os.path.join(out, "results.csv"))))
 
 
-def study(text, name):
-    path = os.path.join(work, name + ".prm")
-    open(path, "w").write(text.replace("BASE", os.path.join(here, "base.prm"))
-                          .replace("FAKE", fake).replace("OUT", work + "/" + name))
-    return subprocess.run([sys.executable, os.path.join(scripts,
-                           "slump_study.py"), path, "--jobs", "2"],
-                          capture_output=True, text=True)
+with Work("slump_study_test_") as w:
+    grid = GRID.replace("end\nsubsection Grid",
+                        "  set Figures = fig9, fig10, fig12\nend\n"
+                        "subsection Grid")
+    r = run(w.study(grid, "grid"), "--jobs", "2")
+    check(r.returncode == 0, "grid study ran\n" + r.stdout + r.stderr)
+    out = w.out("grid")
+    check(len(rows_of(out)) == 16, "16 rows in results.csv")
+    check(sum(k == "start" for k, *_ in runs(out)) == 16, "16 runs")
+    check(os.path.exists(f"{out}/fig10_stability_map.png"), "Fig. 10 written")
+    # The fitted slope separates the known boundary 0.45: the tightest data
+    # are 20/40 = 0.5 (unstable) and 30/80 = 0.375 (stable): k in (0.375,
+    # 0.5), with no run misclassified.
+    fit = json.load(open(f"{out}/fig10_boundary.json"))
+    check(0.375 < fit["slope"] < 0.5 and fit["misclassified"] == 0,
+          f"boundary slope {fit['slope']:.3f} in (0.375, 0.5)")
+    # Every case keeps its expanded input and the executable's identity.
+    for row in rows_of(out):
+        record = json.load(open(os.path.join(row["case_dir"], "case.json")))
+        inp = record["input"]
+        check(record["status"] == "finished" and
+              inp["Column/Height over diameter"] ==
+              row["Column/Height over diameter"] and
+              record["executable"]["version"] == "fake-solver 1.0" and
+              os.path.exists(os.path.join(row["case_dir"], "input.prm")),
+              f"{os.path.basename(row['case_dir'])}: case.json records the "
+              "input and the executable")
+        break
+    # Resume: a second run reuses every case.
+    r = run(w.study(grid, "grid"), "--jobs", "2")
+    reused = sum(line.startswith("[grid] reused:")
+                 for line in r.stdout.splitlines())
+    check(r.returncode == 0 and reused == 16, f"rerun reused {reused} of 16")
+    check(sum(k == "start" for k, *_ in runs(out)) == 16, "and ran none")
 
-
-grid = """
-subsection Study
-  set Executable = FAKE
-  set Base parameter file = BASE
-  set Output directory = OUT
-  set Figures = fig9, fig10, fig12
-end
-subsection Grid
-  set Column/Height over diameter = 10, 20, 30, 40
-  set Cohesion/Bond number = 0, 40, 80, 120
-end
-"""
-r = study(grid, "grid")
-assert r.returncode == 0, r.stdout + r.stderr
-rows = list(csv.DictReader(open(f"{work}/grid/results.csv")))
-assert len(rows) == 16, len(rows)
-assert sum(1 for _ in open(f"{work}/grid/runs.log")) == 16
-assert os.path.exists(f"{work}/grid/fig10_stability_map.png")
-# The fitted slope separates the known boundary 0.45: every stable point has
-# H/B < k and every unstable one H/B > k; here the tightest data are
-# 20/40 = 0.5 (unstable) and 10/40 = 0.25, 30/80 = 0.375, 40/120 = 0.333 and
-# 20/80... (stable): k must lie in (0.375, 0.5).
-fit = json.load(open(f"{work}/grid/fig10_boundary.json"))
-assert 0.375 < fit["slope"] < 0.5 and fit["misclassified"] == 0, fit
-# Resume: a second run reuses every case.
-r = study(grid, "grid")
-assert r.returncode == 0 and r.stdout.count("reused") == 16, r.stdout
-assert sum(1 for _ in open(f"{work}/grid/runs.log")) == 16
-
-# Bisection on the height at Bond 100: threshold 45 to 1 %.
-bis = """
+    # Bisection on the height at Bond 100: threshold 45 to 1 %.
+    bis = """
 subsection Study
   set Executable = FAKE
   set Base parameter file = BASE
@@ -75,47 +75,72 @@ subsection Bisection
   set Relative tolerance = 0.01
 end
 """
-r = study(bis, "bisection")
-assert r.returncode == 0, r.stdout + r.stderr
-t = list(csv.DictReader(open(f"{work}/bisection/thresholds.csv")))[0]
-lo, hi = float(t["stable_bound"]), float(t["unstable_bound"])
-assert lo < 45 <= hi and (hi - lo) <= 0.01 * hi, t
+    r = run(w.study(bis, "bisection"), "--jobs", "2")
+    check(r.returncode == 0, "bisection ran\n" + r.stdout + r.stderr)
+    t = list(csv.DictReader(open(f"{w.out('bisection')}/thresholds.csv")))[0]
+    lo, hi = float(t["stable_bound"]), float(t["unstable_bound"])
+    check(lo < 45 <= hi and (hi - lo) <= 0.01 * hi,
+          f"bracket [{lo:.3f}, {hi:.3f}] holds 45 within 1 %")
+    # 2 points a round cut the bracket 3 times: 195 -> 0.45 needs 6 rounds.
+    check(len(rows_of(w.out("bisection"))) == 12, "in 6 rounds of 2 runs")
 
-# A derived entry: the Bond number follows the height, Bond = H/0.4, so
-# every case is stable (H < 0.45 Bond = 1.125 H).
-r = study(grid.replace("set Cohesion/Bond number = 0, 40, 80, 120",
-                       "set Cohesion/Bond number = = {Column/Height over "
-                       "diameter} / 0.4"), "derived")
-assert r.returncode == 0, r.stdout + r.stderr
-rows = list(csv.DictReader(open(f"{work}/derived/results.csv")))
-assert len(rows) == 4 and all(r["stable"] == "True" for r in rows), rows
-assert all(abs(float(r["Cohesion/Bond number"]) -
-               2.5 * float(r["Column/Height over diameter"])) < 1e-9 for r in rows)
+    # A derived entry: Bond = H/0.4, so every case is stable (H < 1.125 H).
+    r = run(w.study(GRID.replace(
+        "set Cohesion/Bond number = 0, 40, 80, 120",
+        "set Cohesion/Bond number = = {Column/Height over diameter} / 0.4"),
+        "derived"), "--jobs", "2")
+    rows = rows_of(w.out("derived"))
+    check(r.returncode == 0 and len(rows) == 4 and
+          all(x["stable"] == "True" for x in rows), "derived Bond: 4 stable")
+    check(all(abs(float(x["Cohesion/Bond number"]) -
+                  2.5 * float(x["Column/Height over diameter"])) < 1e-9
+              for x in rows), "derived Bond = 2.5 H0/d")
 
-# A study variable ($B) is swept and recorded but not written to the case.
-r = study(grid.replace("set Cohesion/Bond number = 0, 40, 80, 120",
-                       "set $B = 30, 60\n  set Cohesion/Bond number = = {$B} * 2"),
-          "variable")
-assert r.returncode == 0, r.stdout + r.stderr
-rows = list(csv.DictReader(open(f"{work}/variable/results.csv")))
-assert len(rows) == 8 and {r["$B"] for r in rows} == {"30", "60"}, rows
-assert all(float(r["bond"]) == 2 * float(r["$B"]) for r in rows)
-assert all("$B" not in open(os.path.join(r["case_dir"], "case.prm")).read()
-           for r in rows)
+    # A study variable ($B) is swept and recorded but not written to the
+    # case file.
+    r = run(w.study(GRID.replace(
+        "set Cohesion/Bond number = 0, 40, 80, 120",
+        "set $B = 30, 60\n  set Cohesion/Bond number = = {$B} * 2"),
+        "variable"), "--jobs", "2")
+    rows = rows_of(w.out("variable"))
+    check(r.returncode == 0 and len(rows) == 8 and
+          {x["$B"] for x in rows} == {"30", "60"}, "study variable swept")
+    check(all(float(x["bond"]) == 2 * float(x["$B"]) for x in rows) and
+          all("$B" not in open(os.path.join(x["case_dir"], "case.prm")).read()
+              for x in rows), "and not written into the case files")
 
-# Bad study files fail with a message naming the entry.
-r = study(grid.replace("set Figures", "set Figurez"), "bad")
-assert r.returncode == 2 and "Figurez" in r.stderr, r.stderr
+    # Cores per case = 2 on this machine's cores: never two cases at once.
+    two = GRID.replace("end\nsubsection Grid",
+                       "  set Cores per case = 2\nend\nsubsection Grid"
+                       ).replace("0, 40, 80, 120", "0, 40") \
+        .replace("10, 20, 30, 40", "10, 20") + \
+        "subsection Fixed\n  set Fake/Run time = 0.3\nend\n"
+    r = run(w.study(two, "two_cores"))
+    check(r.returncode == 0, "a study of 2-core cases ran\n" + r.stdout +
+          r.stderr)
+    spans, begun = [], {}
+    for kind, h, b, extra in runs(w.out("two_cores")):
+        if kind == "start":
+            begun[(h, b)] = float(extra["t"])
+        elif kind == "end":
+            spans.append((begun[(h, b)], float(extra["t"])))
+    spans.sort()
+    check(len(spans) == 4 and all(a[1] <= b[0] for a, b in zip(spans,
+                                                                spans[1:])),
+          "the four 2-core cases ran one after the other")
 
-# Direct check of the fit on scattered data with a known boundary 0.45.
-import random  # noqa: E402
+    # Bad study files fail with a message naming the entry.
+    r = run(w.study(grid.replace("set Figures", "set Figurez"), "bad"))
+    check(r.returncode == 2 and "Figurez" in r.stderr and
+          "bad.prm:" in r.stderr, "unknown entry named with file:line")
+
+# The fit on scattered data with a known boundary 0.45.
 rng = random.Random(3)
 pts = []
 for _ in range(200):
     b, h = rng.uniform(10, 250), rng.uniform(5, 120)
     pts.append((b, h, h < 0.45 * b))
 f = slump_figures.fit_boundary_slope(pts)
-assert abs(f["slope"] - 0.45) < 0.02 and f["misclassified"] == 0, f
-assert 0 < f["uncertainty"] < 0.02, f
-shutil.rmtree(work)
+check(abs(f["slope"] - 0.45) < 0.02 and f["misclassified"] == 0 and
+      0 < f["uncertainty"] < 0.02, f"fit on 200 points: {f['slope']:.4f}")
 print("study driver: all checks passed")
