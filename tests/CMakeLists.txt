@@ -45,7 +45,30 @@ if(TARGET slump-fem)
     COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_fem_study_small.py
       ${CMAKE_BINARY_DIR}
     WORKING_DIRECTORY ${SLUMP_TEST_OUTPUT})
-  set_tests_properties(study.fem_small PROPERTIES LABELS validation PROCESSORS 2)
+  set_tests_properties(study.fem_small PROPERTIES LABELS validation PROCESSORS 2
+    FIXTURES_SETUP study_fem_small)
+endif()
+
+# --help of the study driver: the example study's entries are slump-dem's
+# parameters, the example and the --dry-run commands run.
+if(TARGET slump-dem)
+  add_test(NAME study.help
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_help.py
+      ${CMAKE_BINARY_DIR})
+  set_tests_properties(study.help PROPERTIES LABELS unit)
+endif()
+
+# The continuum study of study.fem_small and the discrete one of
+# dem_study_tiny again, through a dask-scheduler with two dask-workers on
+# 127.0.0.1: every figure equal to the local run's.
+if(TARGET slump-fem AND TARGET slump-dem)
+  add_test(NAME study.cluster
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_cluster.py
+      ${CMAKE_BINARY_DIR} ${SLUMP_TEST_OUTPUT}/fem_study_small
+      ${SLUMP_TEST_OUTPUT}/dem/study_tiny
+    WORKING_DIRECTORY ${SLUMP_TEST_OUTPUT})
+  set_tests_properties(study.cluster PROPERTIES LABELS validation PROCESSORS 2
+    TIMEOUT 1200 FIXTURES_REQUIRED "study_fem_small;dem_study_tiny")
 endif()
 
 # A small version of each continuum study (2 runs each, 6 for the friction

@@ -1,4 +1,7 @@
-"""The task that runs one case on a Dask worker.
+"""The tasks that check and run one case on a Dask worker.
+
+check_case(spec) runs the solver's --validate on a case file written for
+the check (validation.py says where), and returns None or the message.
 
 run_case(spec) takes the case's lock, returns its result at once if the
 directory already holds it (a worker that died after finishing, a second
@@ -21,6 +24,7 @@ import ctypes
 import fcntl
 import json
 import os
+import select
 import shutil
 import signal
 import socket
@@ -150,6 +154,30 @@ def _prepare(spec, record):
     return record
 
 
+def _exit_watch(proc):
+    """A function(timeout) -> bool that returns as soon as proc has exited
+    (a pidfd: Popen.wait(timeout) would poll, up to 50 ms late)."""
+    try:
+        fd = os.pidfd_open(proc.pid)
+    except (AttributeError, OSError):
+        def exited(timeout):
+            try:
+                proc.wait(timeout=timeout)
+                return True
+            except subprocess.TimeoutExpired:
+                return False
+        return exited
+    poller = select.poll()
+    poller.register(fd, select.POLLIN)
+
+    def exited(timeout):
+        if poller.poll(timeout * 1000):
+            os.close(fd)
+            return True
+        return False
+    return exited
+
+
 def _run_solver(spec, log_path, lock_fd, stop):
     """Run the solver to its end; return (exit code, why it was stopped or
     None, wall time)."""
@@ -168,12 +196,11 @@ def _run_solver(spec, log_path, lock_fd, stop):
                                 stdin=subprocess.DEVNULL,
                                 start_new_session=True, pass_fds=(lock_fd,),
                                 preexec_fn=_die_with_parent(os.getpid()))
+        exited = _exit_watch(proc)
         while True:
-            try:
-                rc = proc.wait(timeout=POLL_S)
+            if exited(POLL_S):
+                rc = proc.wait()
                 break
-            except subprocess.TimeoutExpired:
-                pass
             now = time.time()
             if stopped is None:
                 if deadline and now > deadline:
@@ -186,6 +213,26 @@ def _run_solver(spec, log_path, lock_fd, stop):
             elif now > killed_at:
                 proc.kill()
     return rc, stopped, time.time() - t0
+
+
+def check_case(spec):
+    """--validate one case: None if it passes, else 'exit N: message'."""
+    os.makedirs(spec["directory"], exist_ok=True)
+    path = os.path.join(spec["directory"], "case.prm")
+    case_record.write_text(path, spec["text"])
+    try:
+        r = subprocess.run([spec["executable"], "--validate", path],
+                           cwd=spec["directory"], capture_output=True,
+                           text=True, timeout=spec["timeout"],
+                           stdin=subprocess.DEVNULL)
+    except subprocess.TimeoutExpired:
+        return f"--validate took more than {spec['timeout']:g} s"
+    if r.returncode == 0:
+        return None
+    lines = [t for t in (r.stderr + r.stdout).splitlines() if t.strip()]
+    # Name the case file where it will be, not the one checked here.
+    message = (lines[-1] if lines else "").replace(path, spec["case_file"])
+    return f"exit {r.returncode}: {message}"
 
 
 def run_case(spec):

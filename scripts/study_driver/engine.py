@@ -73,6 +73,7 @@ class Engine:
         self.limit = study.jobs or None
         self.pending = collections.deque()   # (tag, spec) not yet submitted
         self.inflight = {}                   # future -> (tag, spec)
+        self.ended = queue.SimpleQueue()     # futures, as they end
         self.last_line = time.time()
 
     # ------------------------------------------------------------ set-up
@@ -179,6 +180,18 @@ class Engine:
                 f"{spec['fingerprint'][:8]}-{self.topic[-12:]}",
                 resources={"cores": self.cores}, pure=False)
             self.inflight[future] = (tag, spec)
+            future.add_done_callback(self.ended.put)
+
+    def map_checks(self, specs):
+        """case_task.check_case of every spec on the workers (one core
+        each); their answers in order."""
+        from . import case_task
+        futures = [self.client.submit(case_task.check_case, s, pure=False,
+                                      resources={"cores": 1}) for s in specs]
+        try:
+            return self.client.gather(futures)
+        finally:
+            self.client.cancel(futures)
 
     def outstanding(self):
         return len(self.inflight) + len(self.pending)
@@ -196,19 +209,18 @@ class Engine:
     def next_result(self, deadline=None):
         """Block until a case ends; return (tag, row), or None when no case
         is left (or the deadline, a time.time(), has passed)."""
-        wait = self.distributed.wait
         while self.inflight and (deadline is None or time.time() < deadline):
             self.drain_events()
             try:
-                done, _ = wait(list(self.inflight), timeout=1.0,
-                               return_when="FIRST_COMPLETED")
-            except (TimeoutError, self.distributed.TimeoutError):
-                done = []
-            if not done:
+                future = self.ended.get(timeout=1.0)
+            except queue.Empty:
+                if deadline is not None and not self.workers():
+                    return None     # stopping, and no worker is left
                 if time.time() - self.last_line > HEARTBEAT_S:
                     self.print_line()
                 continue
-            future = next(iter(done))
+            if future not in self.inflight:
+                continue            # cancelled
             tag, spec = self.inflight.pop(future)
             row = self._row(future, spec)
             self.drain_events()
@@ -221,6 +233,12 @@ class Engine:
         self.drain_events()
         self.last_line = time.time()
         return self.progress.line()
+
+    def workers(self):
+        try:
+            return self.client.scheduler_info()["workers"]
+        except Exception:  # the scheduler is gone too
+            return {}
 
     def print_line(self):
         self.progress.say(self.status_line())

@@ -162,8 +162,11 @@ class StudyRun:
         return "the input changed (" + "; ".join(diff) + ")"
 
     def validate(self, todo):
+        if not todo:
+            return
+        engine = self.start_engine()
         t0 = time.time()
-        validation.validate(self.study, todo, self.progress.say)
+        validation.validate(self.study, todo, engine, self.progress.say)
         self.timings["validation_s"] += time.time() - t0
 
     def submit(self, key, case):

@@ -4,7 +4,8 @@ and a rerun resumes it.
 
 Six cases of 3 s on two workers; once two have started, SIGINT goes to the
 driver's whole process group, as a Ctrl-C at the terminal does. Then:
-- the driver exits 4 within 60 s, and no process of its group is left;
+- the driver exits 4 within 60 s, and no process of its group is left
+  15 s later;
 - the two running cases got SIGTERM, wrote their checkpoint and exited 4;
 - the four queued cases never started;
 - results.csv lists the two interrupted cases;
@@ -38,7 +39,12 @@ def interrupted_run(w, name):
     print(open(path + ".log").read())
     check(rc == 4, f"the driver exited {rc} (4: interrupted) "
           f"{time.time() - t0:.1f} s after Ctrl-C")
-    left = group_alive(proc.pid)
+    # The local cluster's processes end with the driver (they watch it).
+    deadline = time.time() + 15
+    while group_alive(proc.pid) and time.time() < deadline:
+        time.sleep(0.2)
+    left = [open(f"/proc/{p}/cmdline").read().replace("\0", " ")
+            for p in group_alive(proc.pid)]
     check(not left, f"no process of the driver's group is left {left}")
     return path, out
 
