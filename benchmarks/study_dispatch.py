@@ -2,7 +2,7 @@
 """Dispatch overhead of the study driver (scripts/slump_study.py on Dask).
 
     benchmarks/study_dispatch.py table2 [--build-dir build] [--series A,B,C]
-                                        [--out DIR]
+                                        [--out DIR] [--reference DRIVER]
     benchmarks/study_dispatch.py synthetic [--tasks 200] [--seconds 0.2]
 
 table2 runs the discrete Table II studies (series A, B, C: 140 cases each
@@ -52,9 +52,9 @@ def find_study(name):
     return found[0]
 
 
-def run_driver(study, cwd, args):
+def run_driver(study, cwd, args, driver=DRIVER):
     t0 = time.time()
-    r = subprocess.run([sys.executable, DRIVER, study, *args], cwd=cwd,
+    r = subprocess.run([sys.executable, driver, study, *args], cwd=cwd,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                        text=True)
     wall = time.time() - t0
@@ -94,7 +94,9 @@ def table2(args):
     out = os.path.abspath(args.out)
     build = ["--build-dir", os.path.abspath(args.build_dir)]
     results = {}
-    for engine in ("local", "scheduler"):
+    engines = ["local", "scheduler"] + (["reference"] if args.reference
+                                        else [])
+    for engine in engines:
         cwd = os.path.join(out, engine)
         shutil.rmtree(cwd, ignore_errors=True)
         os.makedirs(cwd)
@@ -107,6 +109,10 @@ def table2(args):
         try:
             walls, busy, n, loads = 0., 0., 0, [load()]
             for s in studies:
+                if engine == "reference":
+                    walls += run_driver(s, cwd, build, args.reference)
+                    loads.append(load())
+                    continue
                 walls += run_driver(s, cwd, build + where)
                 b, k = busiest_worker(study_output(s, cwd))
                 busy, n = busy + b, n + k
@@ -122,8 +128,13 @@ def table2(args):
     print(f"{'engine':<34} {'cases':>5} {'wall s':>9} {'back to back s':>15}"
           f" {'overhead':>9}")
     label = {"local": "local cluster (default)",
-             "scheduler": "dask-scheduler + 2 dask-workers"}
+             "scheduler": "dask-scheduler + 2 dask-workers",
+             "reference": "--reference driver"}
     for engine, (wall, busy, n, loads) in results.items():
+        if engine == "reference":
+            print(f"{label[engine]:<34} {'':>5} {wall:>9.1f} {'':>15} "
+                  f"{'':>9}  [{' '.join(loads)}]")
+            continue
         print(f"{label[engine]:<34} {n:>5} {wall:>9.1f} {busy:>15.1f} "
               f"{100 * (wall / busy - 1):>8.2f}%  [{' '.join(loads)}]")
 
@@ -206,6 +217,9 @@ def main():
     t.add_argument("--build-dir", default=os.path.join(REPO, "build"))
     t.add_argument("--series", default="A,B,C")
     t.add_argument("--out", default="study_dispatch_runs")
+    t.add_argument("--reference", metavar="DRIVER",
+                   help="also time another study driver script on the same "
+                   "studies (e.g. an earlier slump_study.py), wall time only")
     s = sub.add_parser("synthetic")
     s.add_argument("--tasks", type=int, default=200)
     s.add_argument("--seconds", type=float, default=0.2)

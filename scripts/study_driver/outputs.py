@@ -22,6 +22,13 @@ def write_csv(path, rows):
     os.replace(path + ".tmp", path)
 
 
+def remove(path):
+    try:
+        os.remove(path)
+    except FileNotFoundError:
+        pass
+
+
 def write_json(path, data):
     with open(path + ".tmp", "w") as f:
         json.dump(data, f, indent=2)

@@ -232,8 +232,12 @@ class StudyRun:
         s = self.study
         rows = [self.rows[k] for k in sorted(self.rows)]
         outputs.write_csv(f"{s.output}/results.csv", rows)
-        if s.mode == "bisection" and not self.interrupted:
-            outputs.write_csv(f"{s.output}/thresholds.csv", self.thresholds)
+        if s.mode == "bisection":
+            if self.interrupted:   # no earlier brackets beside these rows
+                outputs.remove(f"{s.output}/thresholds.csv")
+            else:
+                outputs.write_csv(f"{s.output}/thresholds.csv",
+                                  self.thresholds)
         count = collections.Counter(r.get("status") for r in rows)
         failed = count["failed"] + sum("error" in t for t in self.thresholds)
         wall = time.time() - self.t0
