@@ -107,36 +107,45 @@ def table2(args):
             cluster.__enter__()
             where = ["--scheduler-file", cluster.scheduler_file]
         try:
-            walls, busy, n, loads = 0., 0., 0, [load()]
+            walls, spans, busy, n, loads = 0., 0., 0., 0, [load()]
             for s in studies:
                 if engine == "reference":
                     walls += run_driver(s, cwd, build, args.reference)
                     loads.append(load())
                     continue
                 walls += run_driver(s, cwd, build + where)
-                b, k = busiest_worker(study_output(s, cwd))
+                output = study_output(s, cwd)
+                b, k = busiest_worker(output)
+                with open(os.path.join(output, "study.json")) as f:
+                    spans += json.load(f)["timings"]["cases_s"]
                 busy, n = busy + b, n + k
                 loads.append(load())
         finally:
             if cluster:
                 cluster.__exit__()
-        results[engine] = (walls, busy, n, loads)
+        results[engine] = (walls, spans, busy, n, loads)
     names = "+".join(os.path.basename(s)[len("study_dem_series_"):-4]
                      for s in studies)
     print(f"\nTable II series {names}, from scratch "
           f"(load average before/after each study in brackets)")
-    print(f"{'engine':<34} {'cases':>5} {'wall s':>9} {'back to back s':>15}"
-          f" {'overhead':>9}")
+    print(f"{'engine':<32} {'cases':>5} {'wall s':>8} {'cases s':>8} "
+          f"{'back to back s':>15} {'overhead':>9} {'dispatch':>9}")
     label = {"local": "local cluster (default)",
              "scheduler": "dask-scheduler + 2 dask-workers",
              "reference": "--reference driver"}
-    for engine, (wall, busy, n, loads) in results.items():
+    for engine, (wall, span, busy, n, loads) in results.items():
         if engine == "reference":
-            print(f"{label[engine]:<34} {'':>5} {wall:>9.1f} {'':>15} "
-                  f"{'':>9}  [{' '.join(loads)}]")
+            print(f"{label[engine]:<32} {'':>5} {wall:>8.1f} {'':>8} {'':>15} "
+                  f"{'':>9} {'':>9}  [{' '.join(loads)}]")
             continue
-        print(f"{label[engine]:<34} {n:>5} {wall:>9.1f} {busy:>15.1f} "
-              f"{100 * (wall / busy - 1):>8.2f}%  [{' '.join(loads)}]")
+        print(f"{label[engine]:<32} {n:>5} {wall:>8.1f} {span:>8.1f} "
+              f"{busy:>15.1f} {100 * (wall / busy - 1):>8.2f}% "
+              f"{100 * (span / busy - 1):>8.2f}%  [{' '.join(loads)}]")
+    print("(wall: the commands; cases: first case submitted to last ended; "
+          "back to back: the busiest worker's summed solver time; overhead: "
+          "wall over back to back; dispatch: cases over back to back, i.e. "
+          "without the start (Dask, cluster, validation) and the end "
+          "(results, figures))")
 
 
 def synthetic(args):

@@ -142,6 +142,11 @@ def _prepare(spec, record):
     if case_record.holds_other_input(directory, spec["fingerprint"]):
         _clear(directory)
         record = None
+    # A summary.json here is not of the run about to start (an attempt that
+    # ended before its record did): the one found after it will be.
+    summary = os.path.join(directory, case_record.SUMMARY)
+    if os.path.exists(summary):
+        os.remove(summary)
     case_record.write_text(os.path.join(directory, "case.prm"), spec["text"])
     case_record.write_text(os.path.join(directory, "input.prm"),
                            spec["input_text"])
