@@ -128,8 +128,10 @@ def _same_executable(identity):
                                            identity["mtime_ns"])
 
 
-def _row(spec, status, **values):
+def _row(spec, status, summary=None, **values):
+    """The case's row: its swept values, the summary, values, its status."""
     row = dict(spec["overrides"])
+    row.update(summary or {})
     row.update(values)
     row.update(status=status, case_dir=spec["directory"])
     return row
@@ -254,7 +256,7 @@ def run_case(spec):
     try:
         summary = case_record.finished_summary(directory, spec["fingerprint"])
         if summary is not None:
-            return _row(spec, "reused", **summary)
+            return _row(spec, "reused", summary)
         if not _same_executable(spec["executable"]):
             return _row(spec, "failed", exit_code="", error=(
                 f"{spec['executable']['path']} on {socket.gethostname()} is "
@@ -285,7 +287,7 @@ def run_case(spec):
                               summary_sha256=case_record.file_sha256(
                                   summary_path))
                 case_record.write(directory, record)
-                return _row(spec, "ran", **dict(summary, **common))
+                return _row(spec, "ran", summary, **common)
         elif rc == 0:
             error = "exit 0 without summary.json"
         else:

@@ -35,8 +35,9 @@ def import_dask():
     except ImportError as e:
         raise StudyError(
             "the study driver needs Dask (python3-distributed) to run its "
-            f"cases ({e}): install it with `apt-get install python3-distributed "
-            "python3-dask` (bash scripts/setup.sh build does)")
+            f"cases ({e}): install it with `apt-get install "
+            "python3-distributed python3-dask` (bash scripts/setup.sh build "
+            "does)")
 
 
 def local_cores():
@@ -89,8 +90,8 @@ class Engine:
                 client = d.Client(scheduler, scheduler_file=scheduler_file,
                                   timeout=30)
             except (OSError, TimeoutError) as e:
-                raise StudyError(f"cannot reach the Dask scheduler at {where}: "
-                                 f"{e}")
+                raise StudyError(f"cannot reach the Dask scheduler at "
+                                 f"{where}: {e}")
             self.description = f"the scheduler at {client.scheduler.address}"
             return client
         n = self.study.jobs or max(1, local_cores() // self.cores)
@@ -117,7 +118,7 @@ class Engine:
 
     def _check_workers(self, wait_s):
         """The number of cases the workers can run at once."""
-        if self.cluster is None and not self.client.scheduler_info()["workers"]:
+        if self.cluster is None and not self.workers():
             self.progress.say(f"waiting up to {wait_s:g} s for workers to "
                               f"join {self.description}")
             try:

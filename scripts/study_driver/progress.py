@@ -79,7 +79,8 @@ class Progress:
             parts[0] += f" ({self.reused} reused, {self.failed} failed)"
         parts.append(f"{len(self.running)} running")
         parts.append(f"{self.queued + self.future} queued")
-        text = ", ".join(parts) + f"; {_duration(time.time() - self.t0)} so far"
+        text = (", ".join(parts) +
+                f"; {_duration(time.time() - self.t0)} so far")
         if left is not None:
             text += f", about {_duration(left)} left"
         return text

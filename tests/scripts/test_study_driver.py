@@ -84,12 +84,16 @@ end
     # 2 points a round cut the bracket 3 times: 195 -> 0.45 needs 6 rounds.
     check(len(rows_of(w.out("bisection"))) == 12, "in 6 rounds of 2 runs")
 
+    def with_bond(line, name):
+        """The grid with its Bond line replaced; exit code and rows."""
+        r = run(w.study(GRID.replace(
+            "set Cohesion/Bond number = 0, 40, 80, 120", line), name),
+            "--jobs", "2")
+        return r, rows_of(w.out(name))
+
     # A derived entry: Bond = H/0.4, so every case is stable (H < 1.125 H).
-    r = run(w.study(GRID.replace(
-        "set Cohesion/Bond number = 0, 40, 80, 120",
-        "set Cohesion/Bond number = = {Column/Height over diameter} / 0.4"),
-        "derived"), "--jobs", "2")
-    rows = rows_of(w.out("derived"))
+    r, rows = with_bond("set Cohesion/Bond number = = {Column/Height over "
+                        "diameter} / 0.4", "derived")
     check(r.returncode == 0 and len(rows) == 4 and
           all(x["stable"] == "True" for x in rows), "derived Bond: 4 stable")
     check(all(abs(float(x["Cohesion/Bond number"]) -
@@ -98,11 +102,8 @@ end
 
     # A study variable ($B) is swept and recorded but not written to the
     # case file.
-    r = run(w.study(GRID.replace(
-        "set Cohesion/Bond number = 0, 40, 80, 120",
-        "set $B = 30, 60\n  set Cohesion/Bond number = = {$B} * 2"),
-        "variable"), "--jobs", "2")
-    rows = rows_of(w.out("variable"))
+    r, rows = with_bond("set $B = 30, 60\n  set Cohesion/Bond number = "
+                        "= {$B} * 2", "variable")
     check(r.returncode == 0 and len(rows) == 8 and
           {x["$B"] for x in rows} == {"30", "60"}, "study variable swept")
     check(all(float(x["bond"]) == 2 * float(x["$B"]) for x in rows) and

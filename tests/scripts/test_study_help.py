@@ -29,8 +29,8 @@ r = subprocess.run([sys.executable, DRIVER, "--help"], capture_output=True,
                    text=True, timeout=60)
 check(r.returncode == 0, "--help runs")
 text = r.stdout
-block = text[text.index("    subsection Study"):text.index("\n\n",
-                                                          text.index("    subsection Study"))]
+start = text.index("    subsection Study")
+block = text[start:text.index("\n\n", start)]
 example = "\n".join(line[4:] for line in block.splitlines())
 
 with tempfile.TemporaryDirectory() as tmp:

@@ -99,5 +99,6 @@ repo = os.path.join(os.path.dirname(DRIVER), "..")
 named = re.findall(r"scripts/slump_study\.py (\S+\.prm)", r.stdout)
 check(r.returncode == 0 and named and
       all(os.path.isfile(os.path.join(repo, p)) for p in named),
-      f"--help runs and its examples name existing files: {sorted(set(named))}")
+      f"--help runs and its examples name existing files: "
+      f"{sorted(set(named))}")
 print("study safety: all checks passed")
