@@ -1,33 +1,36 @@
-// Benchmark of the contact-dynamics solver (issue 4): rain about 4,200
-// disks (diameters uniform in [4, 6] mm, e = 0.1, mu = 0.5) into a box
-// 92 mean diameters wide (the largest series-B column, 2 R0 = 92 d), let
-// them settle, then time steps of the settled packing with 1 and 2 threads:
-// contacts, sweeps per step, contact updates per second in the NSGS loop,
-// and ms per step split into detection (rough list + assembly), solve and
-// update. A second measurement runs a fixed 200 sweeps per step on the
-// settled packing, the raw speed of the NSGS loop.
+// Benchmark of the contact-dynamics solver: rain about 4,200 disks
+// (diameters uniform in [4, 6] mm, e = 0.1, mu = 0.5) into a box 92 mean
+// diameters wide (the largest series-B column, 2 R0 = 92 d), let them
+// settle, then, for every NSGS kernel this build and processor have (the
+// scalar one first, as the baseline) on 1 and 2 threads:
+//   - steps of the settled packing with the default solver: ms per step
+//     split into detection (rough list + assembly), solve and update;
+//   - the NSGS loop alone on a copy of the settled problem: one long solve
+//     of many sweeps (the default checks: first after 2 sweeps, then every
+//     10), the speed a dense step sees, and the best of many short blocks;
+//   - the cost of the two-thread synchronisation (a problem of one contact
+//     per block: the sweep is nothing but the synchronisation) and the
+//     balance of the blocks.
+// The variants are interleaved over rounds and each figure is the best
+// round (medians over steps for the settled packing), so that a shared
+// machine's noise hits all of them alike; the load average is printed.
 //
 //   benchmark_dem_nsgs [N_DISKS] [SETTLE_TIME_S] [MEASURED_STEPS] [PACKING]
 //
 // With PACKING (a file name), the settled packing is read from that
 // checkpoint if it exists, and written to it otherwise, so that repeated
-// measurements skip the settling. Times are wall-clock (the solver's
-// timers); the CPU time of the process over each measurement is printed
-// too, since on a shared machine the wall time of a thread that is not
-// running counts against it.
-//
-// Built with the project (target benchmark_dem_nsgs), not run by ctest.
+// measurements skip the settling. Built with the project (target
+// benchmark_dem_nsgs), not run by ctest.
 
-#include <slump/dem/nsgs_simd.h>
+#include <slump/dem/nsgs.h>
 #include <slump/dem/rain_box.h>
 #include <slump/dem/simulation.h>
-
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -35,15 +38,12 @@ using namespace slump::dem;
 
 namespace
 {
-  struct Figures
+  using Clock = std::chrono::steady_clock;
+
+  double since(const Clock::time_point t0)
   {
-    double contacts, sweeps, updates_per_s, detection_ms, solve_ms, update_ms;
-    double cpu_ms, wall_ms;
-    // Medians over the steps (robust to the preemptions of a shared
-    // machine): detection, solve, update, whole step, ms; updates/s of the
-    // median solve.
-    double med_detection, med_solve, med_update, med_step, med_updates_per_s;
-  };
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
 
   double median(std::vector<double> v)
   {
@@ -51,79 +51,168 @@ namespace
     return v.empty() ? 0. : v[v.size() / 2];
   }
 
-  double cpu_seconds()
+  std::string load_average()
   {
-    rusage u;
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec
-           + 1e-6 * u.ru_stime.tv_usec;
+    std::ifstream in("/proc/loadavg");
+    double        a = 0., b = 0., c = 0.;
+    in >> a >> b >> c;
+    char text[64];
+    std::snprintf(text, sizeof(text), "load average %.2f %.2f %.2f", a, b, c);
+    return text;
   }
 
-  Figures measure(Simulation &sim, unsigned steps)
+  std::string processor()
   {
-    const RunStatistics before   = sim.statistics();
-    double              contacts = 0.;
-    const double        cpu0     = cpu_seconds();
-    const auto          wall0    = std::chrono::steady_clock::now();
-    std::vector<double> det, sol, upd, tot, rate;
+    std::ifstream in("/proc/cpuinfo");
+    std::string   line;
+    while (std::getline(in, line))
+      if (line.rfind("model name", 0) == 0)
+        return line.substr(line.find(':') + 2);
+    return "unknown processor";
+  }
+
+  // One kernel on a number of threads.
+  struct Variant
+  {
+    Kernel      kernel;
+    unsigned    threads;
+    std::string name() const
+    {
+      return kernel_name(kernel) + ", " + std::to_string(threads)
+             + (threads > 1 ? " threads" : " thread ");
+    }
+  };
+
+  // Medians over the steps of the settled packing, ms.
+  struct StepFigures
+  {
+    std::vector<double> detection, solve, update, total;
+    double              sweeps = 0., steps = 0.;
+  };
+
+  void settled_steps(Simulation    &sim,
+                     const Variant &v,
+                     unsigned       steps,
+                     StepFigures   &f)
+  {
+    sim.parameters().solver.kernel  = v.kernel;
+    sim.parameters().solver.threads = v.threads;
     for (unsigned k = 0; k < steps; ++k)
     {
       const RunStatistics a = sim.statistics();
       sim.step();
       const RunStatistics &b = sim.statistics();
-      contacts += sim.last_step().contacts;
-      det.push_back(1e3 * (b.detection_time - a.detection_time));
-      sol.push_back(1e3 * (b.solve_time - a.solve_time));
-      upd.push_back(1e3 * (b.update_time - a.update_time));
-      tot.push_back(det.back() + sol.back() + upd.back());
-      rate.push_back(double(b.updates - a.updates)
-                     / (b.solve_time - a.solve_time));
+      f.detection.push_back(1e3 * (b.detection_time - a.detection_time));
+      f.solve.push_back(1e3 * (b.solve_time - a.solve_time));
+      f.update.push_back(1e3 * (b.update_time - a.update_time));
+      f.total.push_back(f.detection.back() + f.solve.back() + f.update.back());
+      f.sweeps += b.sweeps - a.sweeps;
+      f.steps += 1.;
     }
-    const double cpu = cpu_seconds() - cpu0;
-    const double wall
-      = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0)
-          .count();
-    const RunStatistics &after = sim.statistics();
-    const double         n     = steps;
-    const double         solve = after.solve_time - before.solve_time;
-    return {contacts / n,
-            double(after.sweeps - before.sweeps) / n,
-            double(after.updates - before.updates) / solve,
-            1e3 * (after.detection_time - before.detection_time) / n,
-            1e3 * solve / n,
-            1e3 * (after.update_time - before.update_time) / n,
-            1e3 * cpu / n,
-            1e3 * wall / n,
-            median(det),
-            median(sol),
-            median(upd),
-            median(tot),
-            median(rate)};
   }
 
-  void print(const char *label, const Figures &f)
+  // The NSGS loop alone on a copy of a problem: seconds per sweep of one
+  // solve of `sweeps` sweeps with the default checks (first after 2, then
+  // every 10; never converged), and the two-thread counters of the solve.
+  double long_solve(const ContactSet     &problem,
+                    const SlotVelocities &slots,
+                    const Variant        &v,
+                    unsigned              sweeps,
+                    ThreadStatistics     &threads)
   {
-    std::printf("%s: contacts %.0f, sweeps/step %.2f\n"
-                "    median step %.3f ms (detection %.3f, solve %.3f, update "
-                "%.3f), NSGS %.3g updates/s\n"
-                "    mean   step %.3f ms (detection %.3f, solve %.3f, update "
-                "%.3f), NSGS %.3g updates/s; process CPU %.3f ms/step over "
-                "%.3f ms wall\n",
-                label,
-                f.contacts,
-                f.sweeps,
-                f.med_step,
-                f.med_detection,
-                f.med_solve,
-                f.med_update,
-                f.med_updates_per_s,
-                f.detection_ms + f.solve_ms + f.update_ms,
-                f.detection_ms,
-                f.solve_ms,
-                f.update_ms,
-                f.updates_per_s,
-                f.cpu_ms,
-                f.wall_ms);
+    ContactSet       c = problem;
+    SlotVelocities   s = slots;
+    NsgsSolver       solver;
+    SolverParameters p;
+    p.kernel     = v.kernel;
+    p.threads    = v.threads;
+    p.tolerance  = 0.; // never converged
+    p.max_sweeps = sweeps;
+    Rng        rng(1);
+    const auto t0 = Clock::now();
+    solver.solve(c, s, p, rng);
+    const double t = since(t0) / sweeps;
+    threads        = solver.thread_statistics();
+    return t;
+  }
+
+  // The best of `blocks` solves of 10 sweeps (one check, at the end; the
+  // second thread joins only after a check, so this is one thread's best).
+  double short_blocks(const ContactSet     &problem,
+                      const SlotVelocities &slots,
+                      const Kernel          kernel,
+                      unsigned              blocks)
+  {
+    ContactSet       c = problem;
+    SlotVelocities   s = slots;
+    NsgsSolver       solver;
+    SolverParameters p;
+    p.kernel      = kernel;
+    p.threads     = 1;
+    p.tolerance   = 1e-300;
+    p.max_sweeps  = 10;
+    p.first_check = 10;
+    Rng    rng(1);
+    double best = 1e30;
+    for (unsigned k = 0; k < blocks; ++k)
+    {
+      const auto t0 = Clock::now();
+      solver.solve(c, s, p, rng);
+      best = std::min(best, since(t0) / 10.);
+    }
+    return best;
+  }
+
+  // A problem of two far-apart pairs of disks, one pair in each of the
+  // blocks 0 and 1: its two-thread sweep is the synchronisation alone.
+  void synchronisation_problem(ContactSet &c, SlotVelocities &v)
+  {
+    v.assign(7, BodySlot{0., 0., 0., 1.});
+    for (unsigned b = 4; b < 7; ++b)
+      v[b] = BodySlot{0., 0., 0., 0.}; // idle slots
+    v[1].vy                     = -1.;
+    v[3].vy                     = -1.;
+    const std::uint32_t idle[3] = {4, 5, 6};
+    c.clear(true, idle);
+    const BodyLever lever{0.5, 0.};
+    for (unsigned block = 0; block < 2; ++block)
+    {
+      c.begin_segment(block, 0);
+      c.push_back(2 * block,
+                  2 * block + 1,
+                  block,
+                  0.,
+                  1.,
+                  2.,
+                  2.,
+                  0.5,
+                  0.5,
+                  0.,
+                  0.,
+                  0.5,
+                  0.,
+                  0.,
+                  lever,
+                  lever);
+      c.end_segment();
+    }
+  }
+
+  void print_blocks(const ContactSet &c)
+  {
+    unsigned n[3] = {0, 0, 0};
+    for (const ContactSegment &s : c.segments)
+      n[s.block] += s.end - s.begin;
+    const double total = c.size();
+    std::printf("  blocks of the settled problem: %u | %u contacts swept at "
+                "once (imbalance %.1f %%), interface %u (%.1f %%) swept "
+                "after them\n",
+                n[0],
+                n[1],
+                100.
+                  * (double(std::max(n[0], n[1])) / (0.5 * (n[0] + n[1])) - 1.),
+                n[2],
+                100. * n[2] / total);
   }
 } // namespace
 
@@ -132,8 +221,28 @@ main(int argc, char **argv)
 {
   const unsigned    n       = argc > 1 ? std::atoi(argv[1]) : 4200;
   const double      settle  = argc > 2 ? std::atof(argv[2]) : 1.5;
-  const unsigned    steps   = argc > 3 ? std::atoi(argv[3]) : 1000;
+  const unsigned    steps   = argc > 3 ? std::atoi(argv[3]) : 300;
   const std::string packing = argc > 4 ? argv[4] : "";
+
+  std::vector<Variant> variants;
+  std::string          kernels;
+  for (const Kernel k : available_kernels())
+    kernels += (kernels.empty() ? "" : ", ") + kernel_name(k);
+  std::vector<Kernel> order = available_kernels();
+  std::reverse(order.begin(), order.end()); // scalar first: the baseline
+  for (const Kernel k : order)
+    for (const unsigned t : {1u, 2u})
+      variants.push_back({k, t});
+  std::printf("processor: %s; NSGS kernels this build and processor have: "
+              "%s (each measured below)%s\n",
+              processor().c_str(),
+              kernels.c_str(),
+              kernel_available(Kernel::avx512)
+                ? ""
+                : (kernel_available(Kernel::avx2)
+                     ? "; AVX-512 not measurable here"
+                     : "; AVX2 and AVX-512 not measurable here"));
+  std::printf("start: %s\n", load_average().c_str());
 
   RainBoxParameters box;
   box.n_disks = n;
@@ -145,26 +254,20 @@ main(int argc, char **argv)
   p.law.friction = p.law.wall_friction = 0.5;
   Simulation sim(make_rain_box(box, placement), p);
 
-  const auto start = std::chrono::steady_clock::now();
-  double     t_kin = 0.;
+  const auto start = Clock::now();
   bool       read  = false;
-  if (!packing.empty())
+  if (!packing.empty() && std::ifstream(packing).good())
   {
-    FILE *f = std::fopen(packing.c_str(), "rb");
-    if (f)
-    {
-      std::fclose(f);
-      sim.read_checkpoint(packing);
-      read = true;
-      std::printf("settled packing read from %s (t = %.2f s)\n",
-                  packing.c_str(),
-                  sim.time());
-    }
+    sim.read_checkpoint(packing);
+    read = true;
+    std::printf("settled packing read from %s (t = %.2f s)\n",
+                packing.c_str(),
+                sim.time());
   }
   while (sim.time() < settle)
   {
     sim.step();
-    if (sim.step_number() % 500 == 0)
+    if (sim.step_number() % 2500 == 0)
       std::printf("settling: t = %.2f s, kinetic energy %.3g J/m, "
                   "contacts %u, sweeps %u\n",
                   sim.time(),
@@ -172,112 +275,129 @@ main(int argc, char **argv)
                   sim.last_step().contacts,
                   sim.last_step().sweeps);
   }
-  t_kin
-    = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-        .count();
-  const RunStatistics &s = sim.statistics();
-  std::printf("\n%u disks settled over %.2f s simulated (%lu steps) in %.1f s "
-              "wall: %.1f sweeps/step, %.3g updates/s, %.2f ms/step, final "
-              "kinetic energy %.3g J/m\n\n",
-              n,
-              sim.time(),
-              (unsigned long)s.steps,
-              t_kin,
-              double(s.sweeps) / s.steps,
-              s.updates / s.solve_time,
-              1e3 * t_kin / s.steps,
-              sim.system().disks.kinetic_energy());
+  if (!read)
+  {
+    const RunStatistics &s = sim.statistics();
+    std::printf("%u disks settled over %.2f s simulated (%lu steps) in "
+                "%.1f s wall (%s): %.1f sweeps/step\n",
+                n,
+                sim.time(),
+                (unsigned long)s.steps,
+                since(start),
+                nsgs_description(p.solver).c_str(),
+                double(s.sweeps) / s.steps);
+    if (!packing.empty())
+      sim.write_checkpoint(packing);
+  }
 
-  if (!packing.empty() && !read)
-    sim.write_checkpoint(packing);
-
-  std::printf("Settled packing, default solver (Quad %.4g, first check after "
-              "%u sweeps, then every %u):\n",
+  // Settled steps, the variants interleaved over five rounds.
+  std::printf("\nSettled packing, default solver (Quad %.4g, first check "
+              "after %u sweeps, then every %u), medians over %u steps per "
+              "variant in 5 interleaved rounds, ms:\n",
               p.solver.tolerance,
               p.solver.first_check,
-              p.solver.check_interval);
-  for (unsigned threads : {1u, 2u})
+              p.solver.check_interval,
+              steps);
+  std::vector<StepFigures> step_figures(variants.size());
+  for (const Variant &v : variants)
+    settled_steps(sim, v, 20, step_figures[0]); // warm-up
+  step_figures.assign(variants.size(), StepFigures());
+  for (unsigned round = 0; round < 5; ++round)
+    for (std::size_t k = 0; k < variants.size(); ++k)
+      settled_steps(sim, variants[k], (steps + 4) / 5, step_figures[k]);
+  for (std::size_t k = 0; k < variants.size(); ++k)
   {
-    sim.parameters().solver.threads = threads;
-    measure(sim, 50); // warm-up
-    const auto f = measure(sim, steps);
-    print(threads == 1 ? "  1 thread" : "  2 threads", f);
+    const StepFigures &f = step_figures[k];
+    std::printf("  %-17s step %.3f ms (detection %.3f, solve %.3f, update "
+                "%.3f), %.2f sweeps/step, %u contacts\n",
+                variants[k].name().c_str(),
+                median(f.total),
+                median(f.detection),
+                median(f.solve),
+                median(f.update),
+                f.sweeps / f.steps,
+                sim.last_step().contacts);
   }
-  std::printf("Settled packing, fixed 200 sweeps per step (raw NSGS loop):\n");
-  sim.parameters().solver.tolerance  = 1e-300;
-  sim.parameters().solver.max_sweeps = 200;
-  for (unsigned threads : {1u, 2u})
-  {
-    sim.parameters().solver.threads = threads;
-    measure(sim, 5);
-    const auto f = measure(sim, 50);
-    print(threads == 1 ? "  1 thread" : "  2 threads", f);
-  }
+  std::printf("  (%s)\n", load_average().c_str());
 
-  // The NSGS loop alone, on a copy of the last step's problem: the
-  // minimum over 500 blocks of 10 sweeps is the speed of the loop when the
-  // thread actually runs (the machine may be shared); one long solve of
-  // 20,000 sweeps, with a Quad check every 2 sweeps and then every 10 (the
-  // default after the first check), is the speed a run sees, check sweeps
-  // and the machine's noise included.
-  std::printf(
-    "NSGS loop alone, settled problem, %zu contacts: minimum over "
-    "500 blocks of 10 sweeps (the last a Quad check) | mean over "
-    "one solve of 20,000 sweeps, check every 2 (every 10, the default):\n",
-    sim.contacts().size());
-  for (const bool simd : {false, true})
-    for (const unsigned threads : {1u, 2u})
+  // The NSGS loop alone.
+  const ContactSet     problem = sim.contacts();
+  const SlotVelocities slots   = sim.slot_velocities();
+  const unsigned       sweeps  = 10000;
+  std::printf("\nNSGS loop alone on the settled problem (%zu contacts): one "
+              "solve of %u sweeps per variant and round (checks after 2 "
+              "sweeps, then every 10), best of 3 interleaved rounds; and "
+              "the best of 300 blocks of 10 sweeps on one thread:\n",
+              problem.size(),
+              sweeps);
+  print_blocks(problem);
+  std::vector<double>           best(variants.size(), 1e30);
+  std::vector<ThreadStatistics> stats(variants.size());
+  for (unsigned round = 0; round < 3; ++round)
+    for (std::size_t k = 0; k < variants.size(); ++k)
     {
-      enable_simd(simd);
-      ContactSet       c = sim.contacts();
-      SlotVelocities   v = sim.slot_velocities();
-      NsgsSolver       solver;
-      SolverParameters one;
-      one.max_sweeps     = 10;
-      one.first_check    = 10;
-      one.check_interval = 10;
-      one.threads        = threads;
-      one.tolerance      = 1e-300;
-      Rng    rng(1);
-      double best = 1e30;
-      for (int k = 0; k < 500; ++k)
+      ThreadStatistics t;
+      const double     s = long_solve(problem, slots, variants[k], sweeps, t);
+      if (s < best[k])
       {
-        const auto t0 = std::chrono::steady_clock::now();
-        solver.solve(c, v, one, rng);
-        const double t
-          = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-              .count();
-        best = std::min(best, t / 10.);
+        best[k]  = s;
+        stats[k] = t;
       }
-      const double worker_share = 100. * double(solver.worker_blocks()) / 5000.;
-      const auto   long_solve   = [&](const unsigned check_interval)
-      {
-        SolverParameters p = one;
-        p.max_sweeps       = 20000;
-        p.first_check      = 2;
-        p.check_interval   = check_interval;
-        const auto t0      = std::chrono::steady_clock::now();
-        solver.solve(c, v, p, rng);
-        return std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                             - t0)
-                 .count()
-               / p.max_sweeps;
-      };
-      const double mean = long_solve(2), mean_10 = long_solve(10);
-      std::printf("  %-7s kernel, %u thread%s: %.1f us per sweep, %.3g "
-                  "contact updates/s | %.1f us per sweep, %.3g updates/s "
-                  "(every 10: %.1f us; second thread swept block 1 in "
-                  "%.0f%% of the short blocks)\n",
-                  simd ? "AVX-512" : "scalar",
-                  threads,
-                  threads > 1 ? "s" : " ",
-                  1e6 * best,
-                  c.size() / best,
-                  1e6 * mean,
-                  c.size() / mean,
-                  1e6 * mean_10,
-                  worker_share);
     }
-  enable_simd(true);
+  double scalar_rate = 0.;
+  for (std::size_t k = 0; k < variants.size(); ++k)
+  {
+    const Variant &v    = variants[k];
+    const double   rate = problem.size() / best[k];
+    if (v.kernel == Kernel::scalar && v.threads == 1)
+      scalar_rate = rate;
+    const double one = k > 0 && v.threads == 2 ? best[k - 1] : best[k];
+    std::printf("  %-17s %.1f us/sweep, %.3g contact updates/s (%.2fx the "
+                "scalar kernel on 1 thread",
+                v.name().c_str(),
+                1e6 * best[k],
+                rate,
+                rate / scalar_rate);
+    if (v.threads == 2)
+    {
+      const ThreadStatistics &t = stats[k];
+      std::printf("; %.2fx its 1 thread; second thread swept block 1 in "
+                  "%.0f %% of %lu sweeps, caller waited %.2f us/sweep for "
+                  "it",
+                  one / best[k],
+                  100. * t.worker_blocks
+                    / std::max<double>(1., t.shared_sweeps),
+                  (unsigned long)t.shared_sweeps,
+                  1e6 * t.wait_time / std::max<double>(1., t.shared_sweeps));
+    }
+    else
+      std::printf("; best short block %.1f us/sweep",
+                  1e6 * short_blocks(problem, slots, v.kernel, 300));
+    std::printf(")\n");
+  }
+  std::printf("  (%s)\n", load_average().c_str());
+
+  // The synchronisation alone.
+  {
+    ContactSet     c;
+    SlotVelocities v;
+    synchronisation_problem(c, v);
+    double t1 = 1e30, t2 = 1e30;
+    for (unsigned round = 0; round < 3; ++round)
+    {
+      ThreadStatistics t;
+      t1 = std::min(t1, long_solve(c, v, {Kernel::scalar, 1}, 200000, t));
+      t2 = std::min(t2, long_solve(c, v, {Kernel::scalar, 2}, 200000, t));
+    }
+    std::printf("\nSynchronisation: a sweep of one contact per block takes "
+                "%.2f us on 1 thread and %.2f us on 2 (two synchronisations "
+                "per sweep): %.2f us per sweep of two threads, %.1f %% of "
+                "a scalar sweep of the settled problem on 1 thread\n",
+                1e6 * t1,
+                1e6 * t2,
+                1e6 * (t2 - t1),
+                100. * (t2 - t1) * scalar_rate / problem.size());
+  }
+  std::printf("end: %s\n", load_average().c_str());
   return 0;
 }

@@ -128,10 +128,20 @@ namespace slump::dem
                       Double(),
                       "Relaxation of the impulse updates, in (0, 2].");
     prm.declare_entry("Threads",
-                      "1",
+                      std::to_string(s.solver.threads),
                       Integer(1, 2),
                       "1 or 2; with 2, the two halves of the packing are "
-                      "swept at once (same result bit for bit).");
+                      "swept at once in the steps that have not converged "
+                      "at their first check (same result bit for bit).");
+    prm.declare_entry("Kernel",
+                      "auto",
+                      Selection("auto|avx512|avx2|scalar"),
+                      "NSGS kernel: auto (the fastest this build and "
+                      "processor have: AVX-512, then AVX2, then scalar) or "
+                      "one of them (refused if not available here). The "
+                      "kernels give the same result bit for bit; the one "
+                      "used is printed in the log and written to "
+                      "summary.json.");
     prm.declare_entry("Seed",
                       "1",
                       Integer(0),
@@ -273,6 +283,7 @@ namespace slump::dem
     s.solver.check_interval = prm.get_integer("Check interval");
     s.solver.relaxation     = prm.get_double("Relaxation");
     s.solver.threads        = prm.get_integer("Threads");
+    s.solver.kernel         = kernel_from_name(prm.get("Kernel"));
     s.seed                  = prm.get_integer("Seed");
     prm.leave_subsection();
 

@@ -84,6 +84,7 @@ namespace slump::dem
     VtuOutput    vtu(prm.output.directory);
     vtu.set_times(vtu_times);
     ProgressReporter progress(prm.end_time, prm.output.progress_interval, &log);
+    log << nsgs_description(sim.parameters().solver) << "\n";
 
     auto save = [&]()
     {
@@ -199,6 +200,10 @@ namespace slump::dem
           st.steps ? double(st.sweeps) / double(st.steps) : 0.);
     s.set("contact_updates_per_s",
           st.solve_time > 0. ? double(st.updates) / st.solve_time : 0.);
+    s.set("nsgs_kernel",
+          kernel_name(resolve_kernel(sim.parameters().solver.kernel)));
+    s.set("nsgs_threads",
+          static_cast<unsigned long>(sim.parameters().solver.threads));
     s.set("unconverged_steps",
           static_cast<unsigned long>(st.unconverged_steps));
     s.set("detection_time_s", st.detection_time);

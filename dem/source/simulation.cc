@@ -56,8 +56,8 @@ namespace slump::dem
           (*v)[kept++] = (*v)[k];
       v->resize(kept);
     }
-    contact_graph = ContactGraph(); // indices changed: no warm start
-    contact_set.clear();
+    contact_graph  = ContactGraph(); // indices changed: no warm start
+    contact_set    = ContactSet();
     rebuild_needed = true;
   }
 
@@ -193,10 +193,13 @@ namespace slump::dem
     const double reach_margin = std::max(alert, law.cohesion_range);
 
     auto &g = contact_graph;
-    contact_set.clear();
-    contact_set.shifted_cone = shifted;
-    slots.resize(n);
-    slot_levers.resize(n);
+    // The disks' slots, then the three idle slots of the packed blocks
+    // (contact_set.h), then one per wall contact.
+    const std::uint32_t idle[3]
+      = {std::uint32_t(n), std::uint32_t(n + 1), std::uint32_t(n + 2)};
+    contact_set.clear(shifted, idle);
+    slots.assign(n + 3, BodySlot{0., 0., 0., 0.});
+    slot_levers.assign(n + 3, BodyLever{0., 0.});
     for (std::size_t k = 0; k < n; ++k)
     {
       slots[g.slot_of[k]]
@@ -206,7 +209,7 @@ namespace slump::dem
 
     for (const Segment &seg : g.segments)
     {
-      const unsigned first = unsigned(contact_set.size());
+      contact_set.begin_segment(seg.block, seg.colour);
       for (unsigned p = seg.begin; p < seg.end; ++p)
       {
         const std::uint32_t a = g.a[p], b = g.b[p];
@@ -302,15 +305,13 @@ namespace slump::dem
                               c_n,
                               coh,
                               mu,
-                              gap,
                               g.r_n[p],
-                              g.r_t[p]);
+                              g.r_t[p],
+                              slot_levers[slot_i],
+                              slot_levers[slot_j]);
       }
-      const unsigned last = unsigned(contact_set.size());
-      if (last > first)
-        contact_set.segments.push_back({seg.block, seg.colour, first, last});
+      contact_set.end_segment();
     }
-    contact_set.copy_body_constants(slot_levers);
     NsgsSolver::apply_impulses(contact_set, slots);
   }
 
@@ -356,15 +357,15 @@ namespace slump::dem
     const auto &c = contact_set;
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      contact_graph.r_n[c.pair[k]] = c.r_n[k];
-      contact_graph.r_t[c.pair[k]] = c.r_t[k];
-      diagnostics.compressive += c.r_n[k] > 0.;
-      diagnostics.tensile += c.r_n[k] < 0.;
-      diagnostics.cohesive += c.cohesion[k] > 0.;
+      contact_graph.r_n[c.pair[k]] = c.r_n(k);
+      contact_graph.r_t[c.pair[k]] = c.r_t(k);
+      diagnostics.compressive += c.r_n(k) > 0.;
+      diagnostics.tensile += c.r_n(k) < 0.;
+      diagnostics.cohesive += c.cohesion(k) > 0.;
       const double s
-        = c.mu[k]
-          * std::max(c.r_n[k] + (c.shifted_cone ? c.cohesion[k] : 0.), 0.);
-      diagnostics.sliding += s > 0. && std::abs(c.r_t[k]) >= s * (1. - 1e-12);
+        = c.mu(k)
+          * std::max(c.r_n(k) + (c.shifted_cone ? c.cohesion(k) : 0.), 0.);
+      diagnostics.sliding += s > 0. && std::abs(c.r_t(k)) >= s * (1. - 1e-12);
     }
     diagnostics.contacts = unsigned(c.size());
     ++n_steps;
@@ -381,7 +382,7 @@ namespace slump::dem
     const double              h = prm.time_step;
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      if (c.r_n[k] == 0. && c.r_t[k] == 0.)
+      if (c.r_n(k) == 0. && c.r_t(k) == 0.)
         continue;
       const std::uint32_t p = c.pair[k];
       ContactForce        f;
@@ -390,13 +391,13 @@ namespace slump::dem
       f.disk             = wall ? contact_graph.a[p] : contact_graph.b[p];
       f.other            = wall ? -1 - std::int64_t(contact_graph.b[p])
                                 : std::int64_t(contact_graph.a[p]);
-      f.nx               = c.nx[k];
-      f.ny               = c.ny[k];
+      f.nx               = c.nx(k);
+      f.ny               = c.ny(k);
       f.cx               = d.x[f.disk] - d.radius[f.disk] * f.nx;
       f.cy               = d.y[f.disk] - d.radius[f.disk] * f.ny;
-      f.normal_force     = c.r_n[k] / h;
-      f.tangential_force = c.r_t[k] / h;
-      f.cohesive         = c.cohesion[k] > 0.;
+      f.normal_force     = c.r_n(k) / h;
+      f.tangential_force = c.r_t(k) / h;
+      f.cohesive         = c.cohesion(k) > 0.;
       out.push_back(f);
     }
     return out;
@@ -407,7 +408,7 @@ namespace slump::dem
     std::vector<unsigned> count(sys.disks.size(), 0);
     const auto           &c = contact_set;
     for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.cohesion[k] > 0. && c.r_n[k] < 0.)
+      if (c.cohesion(k) > 0. && c.r_n(k) < 0.)
       {
         const std::uint32_t p = c.pair[k];
         ++count[contact_graph.a[p]];
@@ -422,7 +423,7 @@ namespace slump::dem
     std::vector<unsigned> count(sys.disks.size(), 0);
     const auto           &c = contact_set;
     for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.r_n[k] != 0.)
+      if (c.r_n(k) != 0.)
       {
         const std::uint32_t p = c.pair[k];
         ++count[contact_graph.a[p]];

@@ -86,10 +86,10 @@ foreach(name truncated wrong_version)
 endforeach()
 
 # The verification suite once more with the scalar NSGS kernel (the default
-# is the AVX-512 one where the processor has it).
+# is the fastest this processor has), as on a processor without AVX2.
 add_test(NAME dem_verification_scalar_kernel COMMAND test_dem_verification)
 set_tests_properties(dem_verification_scalar_kernel PROPERTIES
-  LABELS verification ENVIRONMENT SLUMP_DEM_SCALAR=1)
+  LABELS verification ENVIRONMENT SLUMP_DEM_KERNEL=scalar)
 
 # Column experiments at small size (issue 5, label validation): a square
 # column H0 = R0 = 10 d prepared by rain reaches the paper's solid fraction

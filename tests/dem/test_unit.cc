@@ -10,7 +10,7 @@
 #include <slump/dem/contact_law.h>
 #include <slump/dem/measures.h>
 #include <slump/dem/nsgs.h>
-#include <slump/dem/nsgs_simd.h>
+#include <slump/dem/nsgs_kernels.h>
 #include <slump/dem/rain_box.h>
 #include <slump/dem/rng.h>
 #include <slump/dem/simulation.h>
@@ -227,76 +227,119 @@ TEST(DemRng, ReproducibleStream)
   }
 }
 
-// The AVX-512 kernel (where the processor has it) and the scalar kernel
-// sweep the same problem to the same impulses, velocities and Quad
-// residual, with and without over-relaxation, on one and two threads: the
-// arithmetic is the same per contact, only the compiler's contraction of
-// a*b+c into fused multiply-adds and the order of the Quad sums may differ,
-// so after 50 sweeps they agree to 1e-9 of the largest value (a wrong lane,
-// index, idle lane or store would give O(1) errors). The AVX-512 kernel
-// sweeps a packed copy with idle lanes in extra body slots: the slot
-// velocities come back with their original size.
-TEST(DemNsgs, SimdAndScalarKernelsAgree)
+// Every kernel this machine has (scalar, AVX2, AVX-512), on one and on two
+// threads, with and without over-relaxation and with both friction
+// thresholds, sweeps the same problem (a cohesive pile: compressive,
+// tensile, sliding and wall contacts, colours of many contacts) to the
+// same impulses, velocities and Quad residual as the scalar kernel on one
+// thread, bit for bit: they instantiate one local solve and one sweep, the
+// kernels are compiled without fused multiply-adds, the Quad sums are
+// reduced in one fixed order, and the blocks of the sweep are the same on
+// one and two threads. Any difference (a lane, an index, an idle lane, a
+// store, a contraction) fails the exact comparison.
+TEST(DemNsgs, EveryKernelAndThreadCountGivesTheScalarBits)
 {
   Rng               rng(3);
   RainBoxParameters r;
   r.n_disks = 600;
   r.width   = 0.08;
   SimulationParameters p;
-  p.time_step = 5e-4; // a coarse step: the packing only has to be dense
+  p.time_step      = 5e-4; // a coarse step: the packing only has to be dense
+  p.law.bond       = 20.;  // cohesive from the start: tensile contacts
+  p.solver.threads = 1;
   Simulation sim(make_rain_box(r, rng), p);
   for (int k = 0; k < 500; ++k) // piled up: colours of many contacts
     sim.step();
   ASSERT_GT(sim.contacts().size(), 800u);
-  enable_simd(true);
-  if (!simd_available())
-    GTEST_SKIP() << "no AVX-512 here: only the scalar kernel exists";
+  ASSERT_GT(sim.last_step().tensile, 0u);
+  ASSERT_GT(sim.last_step().sliding, 0u);
+  const auto solve = [&](const Kernel   kernel,
+                         const unsigned threads,
+                         const double   relaxation,
+                         const bool     shifted_cone)
+  {
+    ContactSet c       = sim.contacts();
+    c.shifted_cone     = shifted_cone;
+    SlotVelocities   v = sim.slot_velocities();
+    NsgsSolver       solver;
+    SolverParameters fixed;
+    fixed.max_sweeps = 50;
+    fixed.tolerance  = 1e-300; // never converged: a check every 10 sweeps
+    fixed.relaxation = relaxation;
+    fixed.threads    = threads;
+    fixed.kernel     = kernel;
+    Rng                   order(5);
+    const SolveStatistics s = solver.solve(c, v, fixed, order);
+    return std::make_tuple(c, v, s);
+  };
+  const std::vector<Kernel> kernels = available_kernels();
+  ASSERT_EQ(kernels.back(), Kernel::scalar);
   for (const double relaxation : {1., 1.3})
-    for (const unsigned threads : {1u, 2u})
+    for (const bool cone : {true, false})
     {
-      ContactSet      results[2];
-      SlotVelocities  velocities[2];
-      SolveStatistics statistics[2];
-      for (int simd = 0; simd < 2; ++simd)
-      {
-        enable_simd(simd == 1);
-        ContactSet       c = sim.contacts();
-        SlotVelocities   v = sim.slot_velocities();
-        NsgsSolver       solver;
-        SolverParameters fixed;
-        fixed.max_sweeps = 50;
-        fixed.tolerance  = 1e-300;
-        fixed.relaxation = relaxation;
-        fixed.threads    = threads;
-        Rng order(5);
-        statistics[simd] = solver.solve(c, v, fixed, order);
-        ASSERT_EQ(v.size(), sim.slot_velocities().size());
-        results[simd]    = c;
-        velocities[simd] = v;
-      }
-      enable_simd(true);
-      double largest = 0., fastest = 0.;
-      for (double x : results[0].r_n)
-        largest = std::max(largest, std::abs(x));
-      for (const BodySlot &b : velocities[0])
-        fastest = std::max({fastest, std::abs(b.vx), std::abs(b.vy)});
-      ASSERT_GT(largest, 0.);
-      for (std::size_t k = 0; k < results[0].size(); ++k)
-      {
-        EXPECT_NEAR(results[0].r_n[k], results[1].r_n[k], 1e-9 * largest);
-        EXPECT_NEAR(results[0].r_t[k], results[1].r_t[k], 1e-9 * largest);
-      }
-      for (std::size_t b = 0; b < velocities[0].size(); ++b)
-      {
-        EXPECT_NEAR(velocities[0][b].vx, velocities[1][b].vx, 1e-9 * fastest);
-        EXPECT_NEAR(velocities[0][b].vy, velocities[1][b].vy, 1e-9 * fastest);
-      }
-      EXPECT_GT(statistics[0].residual, 0.);
-      EXPECT_NEAR(statistics[0].residual,
-                  statistics[1].residual,
-                  1e-6 * statistics[0].residual)
-        << "relaxation " << relaxation << ", " << threads << " threads";
+      const auto [c0, v0, s0] = solve(Kernel::scalar, 1, relaxation, cone);
+      ASSERT_GT(s0.residual, 0.);
+      for (const Kernel kernel : kernels)
+        for (const unsigned threads : {1u, 2u})
+        {
+          if (kernel == Kernel::scalar && threads == 1)
+            continue;
+          const auto [c, v, s] = solve(kernel, threads, relaxation, cone);
+          const std::string what
+            = kernel_name(kernel) + ", " + std::to_string(threads)
+              + " threads, relaxation " + std::to_string(relaxation)
+              + (cone ? ", shifted cone" : ", paper");
+          ASSERT_EQ(c.size(), c0.size());
+          std::size_t differ = 0;
+          for (std::size_t k = 0; k < c0.size(); ++k)
+            differ += c.r_n(k) != c0.r_n(k) || c.r_t(k) != c0.r_t(k);
+          EXPECT_EQ(differ, 0u) << what << ": impulses differ";
+          ASSERT_EQ(v.size(), v0.size());
+          differ = 0;
+          for (std::size_t b = 0; b < v0.size(); ++b)
+            differ += v[b].vx != v0[b].vx || v[b].vy != v0[b].vy
+                      || v[b].w != v0[b].w;
+          EXPECT_EQ(differ, 0u) << what << ": velocities differ";
+          EXPECT_EQ(s.residual, s0.residual) << what;
+          EXPECT_EQ(s.sweeps, s0.sweeps) << what;
+        }
     }
+}
+
+// The vector kernels are built and chosen wherever the processor has their
+// instruction set (so the test above covers them there, and no build
+// silently falls back to the scalar kernel); a kernel the processor lacks
+// is refused naming the entry.
+TEST(DemNsgs, VectorKernelsWhereTheProcessorHasThem)
+{
+#if defined(__GNUC__) && defined(__x86_64__)
+  __builtin_cpu_init();
+  EXPECT_EQ(kernel_available(Kernel::avx2),
+            bool(__builtin_cpu_supports("avx2")));
+  EXPECT_EQ(kernel_available(Kernel::avx512),
+            bool(__builtin_cpu_supports("avx512f")));
+#endif
+  EXPECT_TRUE(kernel_available(Kernel::scalar));
+  for (const Kernel k : {Kernel::avx512, Kernel::avx2})
+    if (!kernel_available(k))
+    {
+      SolverParameters p;
+      p.kernel = k;
+      try
+      {
+        p.check();
+        ADD_FAILURE() << kernel_name(k) << " accepted";
+      }
+      catch (const std::invalid_argument &e)
+      {
+        EXPECT_NE(std::string(e.what()).find("Solver/Kernel = "
+                                             + kernel_name(k)),
+                  std::string::npos)
+          << e.what();
+      }
+    }
+  EXPECT_EQ(kernel_from_name("avx2"), Kernel::avx2);
+  EXPECT_THROW(kernel_from_name("sse"), std::invalid_argument);
 }
 
 // Cohesion only for the contacts present when it is switched on: a disk
@@ -325,9 +368,9 @@ TEST(DemLaws, CohesionOnlyForExistingContacts)
     {
       const auto p_ = c.pair[k];
       if (g.a[p_] == 0 && g.b[p_] == 1)
-        first = c.cohesion[k] > 0.;
+        first = c.cohesion(k) > 0.;
       if (g.a[p_] == 1 && g.b[p_] == 2)
-        second = c.cohesion[k] > 0.;
+        second = c.cohesion(k) > 0.;
     }
     EXPECT_TRUE(first);
     EXPECT_EQ(second, !existing_only);

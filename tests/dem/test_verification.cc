@@ -224,7 +224,7 @@ TEST(DemVerification, StackedDisksFloorImpulseEqualsWeight)
   double      floor_impulse = 0.;
   for (std::size_t k = 0; k < c.size(); ++k)
     if (sim.graph().wall[c.pair[k]])
-      floor_impulse += c.r_n[k];
+      floor_impulse += c.r_n(k);
   const double weight_h = sim.system().disks.total_mass() * g * h;
   EXPECT_NEAR(floor_impulse, weight_h, 1e-9 * weight_h);
   // And the column is at rest.
@@ -262,8 +262,8 @@ TEST(DemVerification, TwoDiskCollisionConservesMomentum)
     {
       collided      = true;
       const auto &c = sim.contacts();
-      un_before     = vx0 * c.nx[0] + vy0 * c.ny[0];
-      un_after = (d.vx[1] - d.vx[0]) * c.nx[0] + (d.vy[1] - d.vy[0]) * c.ny[0];
+      un_before     = vx0 * c.nx(0) + vy0 * c.ny(0);
+      un_after = (d.vx[1] - d.vx[0]) * c.nx(0) + (d.vy[1] - d.vy[0]) * c.ny(0);
     }
   }
   ASSERT_TRUE(collided);

@@ -26,8 +26,19 @@
 //
 // For disks W_nt = 0, so the normal and the tangential problems decouple
 // and the local solve is exact in one pass.
+//
+// The solve is written once, as a template on the lanes it runs on: one
+// contact (ScalarLanes, the unit tests and the scalar kernel) or the four
+// or eight lanes of an AVX2 or AVX-512 vector (nsgs_sweep.h), so every NSGS
+// kernel instantiates this function and nothing else. Its operations are
+// additions, subtractions, multiplications, max and min, each rounded once
+// by IEEE 754 in every lane type, and the kernels are compiled without
+// contraction into fused multiply-adds, so one contact solved by any
+// kernel gives the same bits.
 
-#include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace slump::dem
 {
@@ -59,13 +70,77 @@ namespace slump::dem
     void check() const;
   };
 
-  /// One local Signorini-Coulomb solve (exact for the diagonal W of disks).
+  /// The lane operations of the local solve on one contact. max and min
+  /// have the semantics of the SSE and AVX instructions (the second operand
+  /// when the two compare equal, e.g. -0 and +0, or when either is NaN), so
+  /// that a contact gives the same bits in a scalar and in a vector lane;
+  /// and no branch (whether a contact opens or slides is unpredictable).
+  struct ScalarLanes
+  {
+    using Value = double;
+    static double broadcast(const double x)
+    {
+      return x;
+    }
+    static double max(const double a, const double b)
+    {
+#if defined(__SSE2__)
+      return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+      return a > b ? a : b;
+#endif
+    }
+    static double min(const double a, const double b)
+    {
+#if defined(__SSE2__)
+      return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+      return a < b ? a : b;
+#endif
+    }
+  };
+
+  /// The law's normal offsets folded into one constant per contact,
+  /// F_adh h - c_n / W_nn (computed once per step by the assembly):
+  /// r~_n = max(0, r_n - u_n / W_nn + offset).
+  inline double
+  normal_offset(const double c_n, const double cohesion, const double inv_wnn)
+  {
+    return cohesion - c_n * inv_wnn;
+  }
+
+  /// One local Signorini-Coulomb solve (exact for the diagonal W of disks),
+  /// on one contact or on the lanes of a vector (Lanes: broadcast, max,
+  /// min; Value with the arithmetic operators).
   ///
   /// u_n, u_t: the current local velocities (which already contain the
   /// effect of the current impulses r_n, r_t); inv_wnn, inv_wtt: 1/W_nn and
-  /// 1/W_tt; c_n: the law's offset; cohesion: F_adh h (0 if not cohesive);
-  /// mu; mu_shift: F_adh h for the shifted cone, 0 for the paper's rule.
-  /// Returns the new impulses in r_n, r_t.
+  /// 1/W_tt; offset: normal_offset(c_n, F_adh h, 1/W_nn); cohesion: F_adh h
+  /// (0 if not cohesive); mu; mu_shift: F_adh h for the shifted cone, 0 for
+  /// the paper's rule. Returns the new impulses in r_n, r_t:
+  ///   r_n = max(r_n - u_n / W_nn + offset, 0) - F_adh h,
+  ///   s   = mu max(r_n + mu_shift, 0),
+  ///   r_t = min(max(r_t - u_t / W_tt, -s), s).
+  template <class Lanes, class V = typename Lanes::Value>
+  inline void signorini_coulomb(const V u_n,
+                                const V u_t,
+                                V      &r_n,
+                                V      &r_t,
+                                const V inv_wnn,
+                                const V inv_wtt,
+                                const V offset,
+                                const V cohesion,
+                                const V mu,
+                                const V mu_shift)
+  {
+    const V zero = Lanes::broadcast(0.);
+    r_n          = Lanes::max(r_n - u_n * inv_wnn + offset, zero) - cohesion;
+    const V s    = mu * Lanes::max(r_n + mu_shift, zero);
+    r_t          = Lanes::min(Lanes::max(r_t - u_t * inv_wtt, zero - s), s);
+  }
+
+  /// The same on one contact with the law's offset c_n (the laws' unit
+  /// tests): the assembly's normal_offset() and the kernels' solve.
   inline void signorini_coulomb(const double u_n,
                                 const double u_t,
                                 double      &r_n,
@@ -77,9 +152,15 @@ namespace slump::dem
                                 const double mu,
                                 const double mu_shift)
   {
-    const double r_tilde = std::max(0., r_n + cohesion - (u_n + c_n) * inv_wnn);
-    r_n                  = r_tilde - cohesion;
-    const double s       = mu * std::max(r_n + mu_shift, 0.);
-    r_t                  = std::min(std::max(r_t - u_t * inv_wtt, -s), s);
+    signorini_coulomb<ScalarLanes>(u_n,
+                                   u_t,
+                                   r_n,
+                                   r_t,
+                                   inv_wnn,
+                                   inv_wtt,
+                                   normal_offset(c_n, cohesion, inv_wnn),
+                                   cohesion,
+                                   mu,
+                                   mu_shift);
   }
 } // namespace slump::dem

@@ -5,17 +5,25 @@
 // The unknowns are the contact impulses r. Rigid disks need no assembled
 // Delassus matrix: each local update reads the current velocities of its two
 // bodies, solves its local Signorini-Coulomb problem exactly
-// (signorini_coulomb) and adds the impulse change back to the two bodies, so
-// that the velocities always equal v_free + M^-1 H r.
+// (signorini_coulomb, contact_law.h) and adds the impulse change back to the
+// two bodies, so that the velocities always equal v_free + M^-1 H r.
 //
-// The contacts are stored as a structure of arrays in the order of the
-// contact graph (block, then colour). A sweep visits block 0, block 1 and
-// the interface block; inside each block the colours are visited in an order
-// drawn at random (seeded) once per time step, not per sweep (a re-shuffle
-// every sweep costs cache misses and brings nothing: the updates inside a
-// colour commute). With two threads, blocks 0 and 1 run at once (they share
-// no disk) and the interface follows: two barriers per sweep, and the same
-// result bit for bit as one thread.
+// The contacts come packed in the order of the contact graph (block, then
+// colour; contact_set.h) and are swept by one of the kernels of
+// nsgs_kernels.h (scalar, AVX2, AVX-512: the same bits). A sweep visits
+// block 0, block 1 and the interface block; inside each block the colours
+// are visited in an order drawn at random (seeded) once per time step, not
+// per sweep (a re-shuffle every sweep costs cache misses and brings
+// nothing: the updates inside a colour commute).
+//
+// Two threads: blocks 0 and 1 share no disk, so a second thread sweeps
+// block 1 while the caller sweeps block 0, and the caller sweeps the
+// interface after both (two synchronisations per sweep). The second thread
+// joins a step after its first convergence check (a settled packing
+// converges there and never wakes it); when it has not started its block by
+// the time the caller is done with block 0 (the other core busy), the
+// caller sweeps block 1 itself. Either way every block is swept once, in
+// the same order: the result is the same bit for bit on 1 and 2 threads.
 //
 // Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
 // first_check sweeps and then every check_interval sweeps (a check sweep
@@ -28,101 +36,16 @@
 // and the step has converged when all three are below the tolerance. The
 // residual reported is the largest of the three.
 
-#include <slump/dem/contact_graph.h>
+#include <slump/dem/contact_set.h>
+#include <slump/dem/nsgs_kernels.h>
 #include <slump/dem/rng.h>
 
 #include <cstdint>
 #include <memory>
-#include <vector>
+#include <string>
 
 namespace slump::dem
 {
-  /// A body as the solver sees it: its velocity and inverse mass in one
-  /// 32-byte record, so that a contact update reaches a body through one
-  /// aligned 256-bit load and store (the SIMD kernel) and the slots of the
-  /// 4,200-disk column take 134 kB. A disk is the slot of its index; each
-  /// wall contact has a slot of its own after the disks (the wall's
-  /// velocity, zero inverse mass), so that no two contacts share a wall
-  /// slot.
-  struct alignas(32) BodySlot
-  {
-    double vx, vy, w; // velocity and angular velocity
-    double inv_mass;  // 1/m (0 for a wall)
-  };
-
-  /// The rotational constants of a body slot, beside the slots (only
-  /// copied into the contacts, see ContactSet::copy_body_constants).
-  struct BodyLever
-  {
-    double lever; // R, from the centre to the contact point (0: wall)
-    double spin;  // R / I: angular velocity change per unit r_t
-  };
-
-  /// The active contacts of one step, in sweep order, one array per field.
-  /// The impulse acts on body j along n and on body i against it; n points
-  /// from i to j, t = (n_y, -n_x).
-  struct ContactSet
-  {
-    std::vector<std::uint32_t> ij;   // body slots i, j interleaved
-    std::vector<std::uint32_t> pair; // index in the contact graph
-    std::vector<double>        nx, ny;
-    std::vector<double>        inv_wnn, inv_wtt; // 1/W_nn, 1/W_tt
-    std::vector<double>        wnn, wtt;         // for the Quad check
-    std::vector<double>        c_n;              // law offset, m/s
-    std::vector<double>        cohesion;         // F_adh h (0: not cohesive)
-    std::vector<double>        shifted;          // cohesion - c_n / W_nn
-    std::vector<double>        mu;
-    // Per contact copies of the bodies' lever arms and R / I, read as
-    // contiguous vectors by the kernels (the inverse masses come with the
-    // velocities in the body slots).
-    std::vector<double>  li, lj, si, sj;
-    std::vector<double>  gap;      // gap at the middle of the step
-    std::vector<double>  r_n, r_t; // impulses, N s / m
-    std::vector<Segment> segments; // ranges of the graph's segments
-    bool shifted_cone = false;     // friction threshold mu (r_n + F_adh h)
-
-    std::size_t size() const
-    {
-      return pair.size();
-    }
-    std::uint32_t i(std::size_t k) const
-    {
-      return ij[2 * k];
-    }
-    std::uint32_t j(std::size_t k) const
-    {
-      return ij[2 * k + 1];
-    }
-
-    void clear();
-
-    /// Fill li ... sj from the levers of the body slots (after the last
-    /// push_back).
-    void copy_body_constants(const std::vector<BodyLever> &levers);
-
-    /// Append one contact between slots i and j with the local Delassus
-    /// matrix diag(w_nn, w_tt) and its inverse.
-    void push_back(std::uint32_t i,
-                   std::uint32_t j,
-                   std::uint32_t pair,
-                   double        nx,
-                   double        ny,
-                   double        w_nn,
-                   double        w_tt,
-                   double        inv_w_nn,
-                   double        inv_w_tt,
-                   double        c_n,
-                   double        cohesion,
-                   double        mu,
-                   double        gap,
-                   double        r_n,
-                   double        r_t);
-  };
-
-  using SlotVelocities = std::vector<BodySlot>;
-
-  class PackedContacts;
-
   struct SolverParameters
   {
     double   tolerance  = 1.666e-4; // Quad tolerance
@@ -132,10 +55,17 @@ namespace slump::dem
     unsigned first_check    = 2;
     unsigned check_interval = 10;
     double   relaxation     = 1.;
-    unsigned threads        = 1; // 1 or 2
+    unsigned threads        = 2; // 1 or 2
+    Kernel   kernel         = Kernel::automatic;
 
+    /// Throws std::invalid_argument naming the first bad entry (a kernel
+    /// this processor or build lacks included).
     void check() const;
   };
+
+  /// One line for a run's log: the kernel used, the one asked for, the
+  /// kernels available here and the threads.
+  std::string nsgs_description(const SolverParameters &parameters);
 
   struct SolveStatistics
   {
@@ -143,6 +73,14 @@ namespace slump::dem
     double        residual  = 0.;
     bool          converged = true;
     std::uint64_t updates   = 0; // local solves performed
+  };
+
+  /// Counters of the two-thread sweeps (for benchmarks).
+  struct ThreadStatistics
+  {
+    std::uint64_t shared_sweeps = 0;  // sweeps with the second thread asked
+    std::uint64_t worker_blocks = 0;  // blocks 1 swept by the second thread
+    double        wait_time     = 0.; // s the caller waited for block 1
   };
 
   class NsgsSolver
@@ -159,19 +97,17 @@ namespace slump::dem
 
     /// Sweep until the Quad criterion holds or max_sweeps. The colour
     /// order of each block is drawn from rng.
-    /// Number of block sweeps done by the second thread so far (the caller
-    /// sweeps a block itself when the second thread has not started it).
-    std::uint64_t worker_blocks() const;
-
     SolveStatistics solve(ContactSet             &contacts,
                           SlotVelocities         &v,
                           const SolverParameters &parameters,
                           Rng                    &rng);
 
+    /// The two-thread counters since construction.
+    ThreadStatistics thread_statistics() const;
+
   private:
     struct Workers;
     std::unique_ptr<Workers> workers;
-    // The step's contacts packed for the AVX-512 kernel (nsgs_simd.h).
-    std::unique_ptr<PackedContacts> packed;
+    ThreadStatistics         counters;
   };
 } // namespace slump::dem

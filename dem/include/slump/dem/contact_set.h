@@ -1,0 +1,187 @@
+#pragma once
+
+// The contacts of one time step as the NSGS kernels read them, written once
+// per step by the assembly (Simulation::assemble).
+//
+// The contacts are stored in the order of the contact graph (block, then
+// colour), eight at a time in blocks of eight lanes (PackedBlock, 1 kB):
+// every field a kernel reads for its eight contacts side by side, so that a
+// kernel needs a single pointer and every field is one aligned load at a
+// fixed displacement (one 512-bit load for AVX-512, two 256-bit ones for
+// AVX2, eight scalar ones for the scalar kernel: the same layout for every
+// kernel). Each colour segment is padded to whole blocks with idle lanes
+// (every constant zero, both bodies the block's idle slot, at rest with
+// zero inverse mass: the local solve returns r = 0 and leaves the slot
+// unchanged), so no kernel has a scalar tail. The contacts of a colour
+// share no body, so the lanes of a block never collide; the overflow
+// colour (63), which may hold dependent contacts, gets one contact per
+// block.
+//
+// The bodies are reached through 32-byte slots (BodySlot): one aligned
+// 256-bit load and store per body in the vector kernels. A disk is the
+// slot the contact graph gives it; then come the three idle slots (one per
+// block of the sweep, so that two threads never write the same one) and
+// one slot per wall contact, so that no two contacts share a wall slot.
+
+#include <cstdint>
+#include <vector>
+
+namespace slump::dem
+{
+  /// A body as the solver sees it: its velocity and inverse mass in one
+  /// 32-byte record (the slots of the 4,200-disk column take 134 kB).
+  struct alignas(32) BodySlot
+  {
+    double vx, vy, w; // velocity and angular velocity
+    double inv_mass;  // 1/m (0 for a wall)
+  };
+
+  using SlotVelocities = std::vector<BodySlot>;
+
+  /// The rotational constants of a body slot (copied into its contacts).
+  struct BodyLever
+  {
+    double lever; // R, from the centre to the contact point (0: wall)
+    double spin;  // R / I: angular velocity change per unit r_t
+  };
+
+  /// Eight contacts, one lane each. The impulse acts on body j along n and
+  /// on body i against it; n points from i to j, t = (n_y, -n_x).
+  struct alignas(64) PackedBlock
+  {
+    // Offsets of the two body slots in doubles from the first slot
+    // (4 x slot index).
+    std::uint32_t at_i[8], at_j[8];
+    double        nx[8], ny[8];
+    double        li[8], lj[8];           // lever arms R_i, R_j (0: wall)
+    double        si[8], sj[8];           // R / I of the bodies
+    double        inv_wnn[8], inv_wtt[8]; // 1/W_nn, 1/W_tt
+    double        offset[8];              // normal_offset(c_n, F_adh h, 1/W_nn)
+    double        cohesion[8];            // F_adh h (0: not cohesive)
+    double        mu[8];
+    double        wnn[8], wtt[8]; // for the Quad check
+    double        r_n[8], r_t[8]; // impulses, N s / m
+  };
+
+  /// A colour of one block of the sweep: contacts [begin, end) in blocks
+  /// [first_block, end_block).
+  struct ContactSegment
+  {
+    unsigned block, colour;
+    unsigned begin, end;
+    unsigned first_block, end_block;
+  };
+
+  /// The active contacts of one step, in sweep order.
+  class ContactSet
+  {
+  public:
+    std::vector<ContactSegment> segments;
+    std::vector<std::uint32_t>  pair; // per contact: index in the graph
+    bool shifted_cone = false;        // threshold mu (r_n + F_adh h)
+
+    std::size_t size() const
+    {
+      return pair.size();
+    }
+
+    /// The packed blocks (segments give their ranges).
+    PackedBlock *blocks()
+    {
+      return storage.data();
+    }
+    const PackedBlock *blocks() const
+    {
+      return storage.data();
+    }
+    std::size_t n_blocks() const
+    {
+      return used_blocks;
+    }
+
+    /// Start a new step: no contacts; the idle lanes of block b of the
+    /// sweep will point at body slot idle_slot[b].
+    void clear(bool shifted_cone, const std::uint32_t idle_slot[3]);
+
+    /// Open the segment of one colour of one block; the contacts pushed
+    /// until end_segment() belong to it.
+    void begin_segment(unsigned block, unsigned colour);
+    void end_segment();
+
+    /// Append one contact between slots i and j (levers: their BodyLever)
+    /// with the local Delassus matrix diag(w_nn, w_tt), its inverse, the
+    /// law's offset c_n, F_adh h and mu, and the warm-start impulses.
+    void push_back(std::uint32_t    i,
+                   std::uint32_t    j,
+                   std::uint32_t    pair,
+                   double           nx,
+                   double           ny,
+                   double           w_nn,
+                   double           w_tt,
+                   double           inv_w_nn,
+                   double           inv_w_tt,
+                   double           c_n,
+                   double           cohesion,
+                   double           mu,
+                   double           r_n,
+                   double           r_t,
+                   const BodyLever &lever_i,
+                   const BodyLever &lever_j);
+
+    // The fields of contact k (in push order).
+    std::uint32_t i(std::size_t k) const
+    {
+      return block(k).at_i[lane_of[k] % 8] / 4;
+    }
+    std::uint32_t j(std::size_t k) const
+    {
+      return block(k).at_j[lane_of[k] % 8] / 4;
+    }
+    double nx(std::size_t k) const
+    {
+      return block(k).nx[lane_of[k] % 8];
+    }
+    double ny(std::size_t k) const
+    {
+      return block(k).ny[lane_of[k] % 8];
+    }
+    double cohesion(std::size_t k) const
+    {
+      return block(k).cohesion[lane_of[k] % 8];
+    }
+    double mu(std::size_t k) const
+    {
+      return block(k).mu[lane_of[k] % 8];
+    }
+    double spin_i(std::size_t k) const
+    {
+      return block(k).si[lane_of[k] % 8];
+    }
+    double spin_j(std::size_t k) const
+    {
+      return block(k).sj[lane_of[k] % 8];
+    }
+    double r_n(std::size_t k) const
+    {
+      return block(k).r_n[lane_of[k] % 8];
+    }
+    double r_t(std::size_t k) const
+    {
+      return block(k).r_t[lane_of[k] % 8];
+    }
+
+  private:
+    void               pad_block(); // idle lanes to the end of the block
+    const PackedBlock &block(std::size_t k) const
+    {
+      return storage[lane_of[k] / 8];
+    }
+    // Blocks [0, used_blocks) are the step's; the storage only grows, so
+    // that a step writes every lane once (no clearing pass).
+    std::vector<PackedBlock>   storage;
+    std::size_t                used_blocks = 0;
+    std::vector<std::uint32_t> lane_of; // per contact: 8 x block + lane
+    std::uint32_t              idle[3]    = {0, 0, 0};
+    unsigned                   lanes_used = 8; // in the last block
+  };
+} // namespace slump::dem
