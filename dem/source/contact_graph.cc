@@ -109,6 +109,64 @@ namespace slump::dem
           }
   }
 
+  void ContactGraph::fine_test(const Disks             &d,
+                               const std::vector<Wall> &walls,
+                               const double             s)
+  {
+    const std::size_t n = d.size(), np = size();
+    // The middle configuration of the disks, once per disk.
+    xm.resize(n);
+    ym.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      xm[k] = d.x[k] + s * d.vx[k];
+      ym[k] = d.y[k] + s * d.vy[k];
+    }
+    for (auto *v : {&gap, &nx, &ny, &un0})
+      v->resize(np);
+    const std::uint32_t *__restrict pa = a.data();
+    const std::uint32_t *__restrict pb = b.data();
+    const double *__restrict x         = xm.data();
+    const double *__restrict y         = ym.data();
+    const double *__restrict vx        = d.vx.data();
+    const double *__restrict vy        = d.vy.data();
+    const double *__restrict r         = d.radius.data();
+    double *__restrict g               = gap.data();
+    double *__restrict ex              = nx.data();
+    double *__restrict ey              = ny.data();
+    double *__restrict u               = un0.data();
+    for (std::size_t p = 0; p < np; ++p)
+    {
+      // Disk pairs (for a wall pair b is a wall index, clamped to a disk
+      // here and overwritten below).
+      const std::uint32_t i = pa[p], j = wall[p] ? i : pb[p];
+      const double        dx = x[j] - x[i], dy = y[j] - y[i];
+      const double        dist = std::sqrt(dx * dx + dy * dy);
+      const double        inv  = 1. / dist;
+      g[p]                     = dist - r[i] - r[j];
+      ex[p]                    = dist > 0. ? dx * inv : 1.;
+      ey[p]                    = dist > 0. ? dy * inv : 0.;
+      u[p] = (vx[j] - vx[i]) * ex[p] + (vy[j] - vy[i]) * ey[p];
+    }
+    for (std::size_t p = 0; p < np; ++p)
+      if (wall[p])
+      {
+        const Wall &w = walls[b[p]];
+        const auto  k = a[p];
+        if (!w.active)
+        {
+          g[p] = std::numeric_limits<double>::infinity();
+          continue;
+        }
+        // The wall at the middle of the step, seen from the disk.
+        const WallGap wg = wall_gap(w, x[k] - s * w.vx, y[k] - s * w.vy, r[k]);
+        g[p]             = wg.gap;
+        ex[p]            = wg.nx;
+        ey[p]            = wg.ny;
+        u[p]             = (vx[k] - w.vx) * wg.nx + (vy[k] - w.vy) * wg.ny;
+      }
+  }
+
   void ContactGraph::rebuild(const Disks             &disks,
                              const std::vector<Wall> &walls,
                              const double             rough,

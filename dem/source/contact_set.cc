@@ -22,6 +22,14 @@ namespace slump::dem
     lanes_used = 8; // the segment starts a block of its own
   }
 
+  void ContactSet::open_block()
+  {
+    if (used_blocks == storage.size())
+      storage.resize(storage.size() + storage.size() / 2 + 16);
+    ++used_blocks;
+    lanes_used = 0;
+  }
+
   void ContactSet::pad_block()
   {
     if (lanes_used == 8)
@@ -63,54 +71,4 @@ namespace slump::dem
       segments.pop_back();
   }
 
-  void ContactSet::push_back(const std::uint32_t i,
-                             const std::uint32_t j,
-                             const std::uint32_t pair_,
-                             const double        nx,
-                             const double        ny,
-                             const double        w_nn,
-                             const double        w_tt,
-                             const double        inv_w_nn,
-                             const double        inv_w_tt,
-                             const double        c_n,
-                             const double        cohesion,
-                             const double        mu,
-                             const double        r_n,
-                             const double        r_t,
-                             const BodyLever    &lever_i,
-                             const BodyLever    &lever_j)
-  {
-    if (lanes_used == 8)
-    {
-      if (used_blocks == storage.size())
-        storage.resize(storage.size() + storage.size() / 2 + 16);
-      ++used_blocks;
-      lanes_used = 0;
-    }
-    PackedBlock   &P = storage[used_blocks - 1];
-    const unsigned l = lanes_used++;
-    P.at_i[l]        = 4 * i;
-    P.at_j[l]        = 4 * j;
-    P.nx[l]          = nx;
-    P.ny[l]          = ny;
-    P.li[l]          = lever_i.lever;
-    P.lj[l]          = lever_j.lever;
-    P.si[l]          = lever_i.spin;
-    P.sj[l]          = lever_j.spin;
-    P.inv_wnn[l]     = inv_w_nn;
-    P.inv_wtt[l]     = inv_w_tt;
-    P.offset[l]      = normal_offset(c_n, cohesion, inv_w_nn);
-    P.cohesion[l]    = cohesion;
-    P.mu[l]          = mu;
-    P.wnn[l]         = w_nn;
-    P.wtt[l]         = w_tt;
-    P.r_n[l]         = r_n;
-    P.r_t[l]         = r_t;
-    lane_of.push_back(std::uint32_t(8 * (used_blocks - 1) + l));
-    pair.push_back(pair_);
-    // The overflow colour may hold contacts that share a body: one per
-    // block, so that they are solved one after the other.
-    if (segments.back().colour == 63)
-      pad_block();
-  }
 } // namespace slump::dem

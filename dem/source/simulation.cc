@@ -177,8 +177,9 @@ namespace slump::dem
   }
 
   // The step's problem at the middle configuration q_m = q + (1 - theta) h v:
-  // for each rough pair the gap and normal, the law's offsets, the warm
-  // start; then the slot velocities v_free + M^-1 H r0.
+  // for each rough pair the gap and normal (ContactGraph::fine_test), the
+  // law's offsets, the warm start; then the slot velocities
+  // v_free + M^-1 H r0.
   void Simulation::assemble()
   {
     const double h = prm.time_step, th = prm.theta, s = (1. - th) * h;
@@ -189,8 +190,6 @@ namespace slump::dem
     const bool   shifted
       = law.friction_threshold == FrictionThreshold::shifted_cone;
     const std::size_t n = d.size();
-    // No pair farther apart than this enters the problem.
-    const double reach_margin = std::max(alert, law.cohesion_range);
 
     auto &g = contact_graph;
     // The disks' slots, then the three idle slots of the packed blocks
@@ -207,59 +206,29 @@ namespace slump::dem
       slot_levers[g.slot_of[k]] = {d.radius[k], d.radius[k] * d.inv_inertia[k]};
     }
 
+    g.fine_test(d, sys.walls, s);
     for (const Segment &seg : g.segments)
     {
       contact_set.begin_segment(seg.block, seg.colour);
       for (unsigned p = seg.begin; p < seg.end; ++p)
       {
         const std::uint32_t a = g.a[p], b = g.b[p];
-        const double  xa = d.x[a] + s * d.vx[a], ya = d.y[a] + s * d.vy[a];
-        double        gap, nx, ny, un0; // un0: approach velocity u_n^-
-        std::uint32_t slot_i, slot_j;
-        double        mu;
+        const double        gap = g.gap[p], un0 = g.un0[p];
+        std::uint32_t       slot_i = g.slot_of[a], slot_j = 0;
+        double              mu = law.friction;
         if (g.wall[p])
         {
-          const Wall &w = sys.walls[b];
-          if (!w.active)
+          if (!sys.walls[b].active)
           {
             g.r_n[p] = g.r_t[p] = 0.;
             continue;
           }
-          // The wall at the middle of the step, seen from the disk.
-          const WallGap wg
-            = wall_gap(w, xa - s * w.vx, ya - s * w.vy, d.radius[a]);
-          gap    = wg.gap;
-          nx     = wg.nx;
-          ny     = wg.ny;
-          un0    = (d.vx[a] - w.vx) * nx + (d.vy[a] - w.vy) * ny;
           slot_i = std::uint32_t(slots.size()); // the wall's own slot
           slot_j = g.slot_of[a];
           mu     = law.wall_friction;
         }
         else
-        {
-          const double xb = d.x[b] + s * d.vx[b], yb = d.y[b] + s * d.vy[b];
-          const double dx = xb - xa, dy = yb - ya;
-          const double d2 = dx * dx + dy * dy;
-          // Most rough pairs are open: reject them before the square root.
-          const double reach = d.radius[a] + d.radius[b] + reach_margin;
-          if (d2 > reach * reach)
-          {
-            if (cohesion_on && law.cohesion_existing_only)
-              g.cohesive[p] = 0; // beyond the cohesion range: broken
-            g.r_n[p] = g.r_t[p] = 0.;
-            continue;
-          }
-          const double dist = std::sqrt(d2);
-          gap               = dist - d.radius[a] - d.radius[b];
-          const double inv  = dist > 0. ? 1. / dist : 0.;
-          nx                = dist > 0. ? dx * inv : 1.;
-          ny                = dy * inv;
-          un0    = (d.vx[b] - d.vx[a]) * nx + (d.vy[b] - d.vy[a]) * ny;
-          slot_i = g.slot_of[a];
           slot_j = g.slot_of[b];
-          mu     = law.friction;
-        }
         // Cohesion: on, allowed for this pair, and within range.
         bool cohesive = false;
         if (cohesion_on && g.cohesive[p])
@@ -296,8 +265,8 @@ namespace slump::dem
         contact_set.push_back(slot_i,
                               slot_j,
                               p,
-                              nx,
-                              ny,
+                              g.nx[p],
+                              g.ny[p],
                               g.wnn[p],
                               g.wtt[p],
                               g.inv_wnn[p],

@@ -67,12 +67,24 @@ namespace slump::dem
                  double                   gravity,
                  bool                     new_pair_cohesive);
 
+    /// The fine test of every pair at the middle configuration
+    /// q_m = q + s v (s = (1 - theta) h): its gap, the unit normal (from a
+    /// to b; from the wall to the disk) and the approach velocity u_n^- at
+    /// the start of the step, into gap, nx, ny, un0. A pair of disks is
+    /// tested without a branch (the square roots and divisions of
+    /// consecutive pairs overlap); a pair with an inactive wall gets an
+    /// infinite gap.
+    void
+    fine_test(const Disks &disks, const std::vector<Wall> &walls, double s);
+    std::vector<double> gap, nx, ny, un0; // of the last fine_test
+
   private:
     void find_pairs(const Disks             &disks,
                     const std::vector<Wall> &walls,
                     double                   rough_distance);
     // Scratch, kept to avoid reallocations.
     std::vector<std::uint32_t> cell_start, cell_disks, new_a, new_b;
+    std::vector<double>        xm, ym; // middle configuration
     std::vector<std::uint8_t>  new_wall;
   };
 } // namespace slump::dem

@@ -23,6 +23,8 @@
 // block of the sweep, so that two threads never write the same one) and
 // one slot per wall contact, so that no two contacts share a wall slot.
 
+#include <slump/dem/contact_law.h>
+
 #include <cstdint>
 #include <vector>
 
@@ -171,7 +173,8 @@ namespace slump::dem
     }
 
   private:
-    void               pad_block(); // idle lanes to the end of the block
+    void               pad_block();  // idle lanes to the end of the block
+    void               open_block(); // a new last block
     const PackedBlock &block(std::size_t k) const
     {
       return storage[lane_of[k] / 8];
@@ -184,4 +187,50 @@ namespace slump::dem
     std::uint32_t              idle[3]    = {0, 0, 0};
     unsigned                   lanes_used = 8; // in the last block
   };
+
+  inline void ContactSet::push_back(const std::uint32_t i,
+                                    const std::uint32_t j,
+                                    const std::uint32_t pair_,
+                                    const double        nx,
+                                    const double        ny,
+                                    const double        w_nn,
+                                    const double        w_tt,
+                                    const double        inv_w_nn,
+                                    const double        inv_w_tt,
+                                    const double        c_n,
+                                    const double        cohesion,
+                                    const double        mu,
+                                    const double        r_n,
+                                    const double        r_t,
+                                    const BodyLever    &lever_i,
+                                    const BodyLever    &lever_j)
+  {
+    if (lanes_used == 8)
+      open_block();
+    PackedBlock   &P = storage[used_blocks - 1];
+    const unsigned l = lanes_used++;
+    P.at_i[l]        = 4 * i;
+    P.at_j[l]        = 4 * j;
+    P.nx[l]          = nx;
+    P.ny[l]          = ny;
+    P.li[l]          = lever_i.lever;
+    P.lj[l]          = lever_j.lever;
+    P.si[l]          = lever_i.spin;
+    P.sj[l]          = lever_j.spin;
+    P.inv_wnn[l]     = inv_w_nn;
+    P.inv_wtt[l]     = inv_w_tt;
+    P.offset[l]      = normal_offset(c_n, cohesion, inv_w_nn);
+    P.cohesion[l]    = cohesion;
+    P.mu[l]          = mu;
+    P.wnn[l]         = w_nn;
+    P.wtt[l]         = w_tt;
+    P.r_n[l]         = r_n;
+    P.r_t[l]         = r_t;
+    lane_of.push_back(std::uint32_t(8 * (used_blocks - 1) + l));
+    pair.push_back(pair_);
+    // The overflow colour may hold contacts that share a body: one per
+    // block, so that they are solved one after the other.
+    if (segments.back().colour == 63)
+      pad_block();
+  }
 } // namespace slump::dem
