@@ -118,16 +118,18 @@ namespace
                     const SlotVelocities &slots,
                     const Variant        &v,
                     unsigned              sweeps,
-                    ThreadStatistics     &threads)
+                    ThreadStatistics     &threads,
+                    bool                  backoff = true)
   {
     ContactSet       c = problem;
     SlotVelocities   s = slots;
     NsgsSolver       solver;
     SolverParameters p;
-    p.kernel     = v.kernel;
-    p.threads    = v.threads;
-    p.tolerance  = 0.; // never converged
-    p.max_sweeps = sweeps;
+    p.kernel         = v.kernel;
+    p.threads        = v.threads;
+    p.tolerance      = 0.; // never converged
+    p.max_sweeps     = sweeps;
+    p.thread_backoff = backoff;
     Rng        rng(1);
     const auto t0 = Clock::now();
     solver.solve(c, s, p, rng);
@@ -198,21 +200,28 @@ namespace
     }
   }
 
-  void print_blocks(const ContactSet &c)
+  // The blocks of a problem: contacts of blocks 0 and 1 (swept at once on
+  // two threads) and of the interface (after them), and the speed-up two
+  // threads would give if the synchronisation cost nothing.
+  std::string describe_blocks(const ContactSet &c)
   {
     unsigned n[3] = {0, 0, 0};
     for (const ContactSegment &s : c.segments)
       n[s.block] += s.end - s.begin;
     const double total = c.size();
-    std::printf("  blocks of the settled problem: %u | %u contacts swept at "
-                "once (imbalance %.1f %%), interface %u (%.1f %%) swept "
-                "after them\n",
-                n[0],
-                n[1],
-                100.
-                  * (double(std::max(n[0], n[1])) / (0.5 * (n[0] + n[1])) - 1.),
-                n[2],
-                100. * n[2] / total);
+    char         text[256];
+    std::snprintf(
+      text,
+      sizeof(text),
+      "blocks %u | %u contacts (imbalance %.1f %%), interface "
+      "%u (%.1f %%): at most %.2fx on two threads",
+      n[0],
+      n[1],
+      100. * (double(std::max(n[0], n[1])) / (0.5 * (n[0] + n[1])) - 1.),
+      n[2],
+      100. * n[2] / total,
+      total / (std::max(n[0], n[1]) + n[2]));
+    return text;
   }
 } // namespace
 
@@ -330,7 +339,7 @@ main(int argc, char **argv)
               "the best of 300 blocks of 10 sweeps on one thread:\n",
               problem.size(),
               sweeps);
-  print_blocks(problem);
+  std::printf("  %s\n", describe_blocks(problem).c_str());
   std::vector<double>           best(variants.size(), 1e30);
   std::vector<ThreadStatistics> stats(variants.size());
   for (unsigned round = 0; round < 3; ++round)
@@ -363,12 +372,13 @@ main(int argc, char **argv)
       const ThreadStatistics &t = stats[k];
       std::printf("; %.2fx its 1 thread; second thread swept block 1 in "
                   "%.0f %% of %lu sweeps, caller waited %.2f us/sweep for "
-                  "it",
+                  "it, %lu pauses on one thread",
                   one / best[k],
                   100. * t.worker_blocks
                     / std::max<double>(1., t.shared_sweeps),
                   (unsigned long)t.shared_sweeps,
-                  1e6 * t.wait_time / std::max<double>(1., t.shared_sweeps));
+                  1e6 * t.wait_time / std::max<double>(1., t.shared_sweeps),
+                  (unsigned long)t.backoffs);
     }
     else
       std::printf("; best short block %.1f us/sweep",
@@ -376,6 +386,56 @@ main(int argc, char **argv)
     std::printf(")\n");
   }
   std::printf("  (%s)\n", load_average().c_str());
+
+  // The two partitions of the disks into blocks (a rough-list rebuild
+  // each), on the fastest kernel: blocks, the rebuild's detection time, and
+  // the loop on two threads.
+  {
+    const Kernel fastest = available_kernels().front();
+    std::printf("\nPartitions of the settled packing (a rebuild each; the "
+                "loop as above, %s kernel, best of 3 rounds):\n",
+                kernel_name(fastest).c_str());
+    struct Case
+    {
+      const char    *name;
+      Partition      partition;
+      ContactSet     problem;
+      SlotVelocities slots;
+      double         rebuild_ms = 0., best[2] = {1e30, 1e30};
+    };
+    std::vector<Case> cases = {{"spatial", Partition::spatial, {}, {}},
+                               {"metis", Partition::metis, {}, {}}};
+    for (Case &c : cases)
+    {
+      sim.parameters().solver.partition = c.partition;
+      sim.parameters().solver.kernel    = fastest;
+      sim.invalidate_contacts();
+      const RunStatistics a = sim.statistics();
+      sim.step();
+      c.rebuild_ms = 1e3 * (sim.statistics().detection_time - a.detection_time);
+      c.problem    = sim.contacts();
+      c.slots      = sim.slot_velocities();
+    }
+    for (unsigned round = 0; round < 3; ++round)
+      for (Case &c : cases)
+        for (const unsigned t : {1u, 2u})
+        {
+          ThreadStatistics ts;
+          c.best[t - 1] = std::min(
+            c.best[t - 1],
+            long_solve(c.problem, c.slots, {fastest, t}, sweeps, ts));
+        }
+    for (const Case &c : cases)
+      std::printf("  %-8s %s; step with the rebuild: detection %.2f ms; "
+                  "%.1f us/sweep on 1 thread, %.1f on 2 (%.2fx)\n",
+                  c.name,
+                  describe_blocks(c.problem).c_str(),
+                  c.rebuild_ms,
+                  1e6 * c.best[0],
+                  1e6 * c.best[1],
+                  c.best[0] / c.best[1]);
+    sim.parameters().solver.partition = Partition::spatial;
+  }
 
   // The synchronisation alone.
   {
@@ -387,11 +447,13 @@ main(int argc, char **argv)
     {
       ThreadStatistics t;
       t1 = std::min(t1, long_solve(c, v, {Kernel::scalar, 1}, 200000, t));
-      t2 = std::min(t2, long_solve(c, v, {Kernel::scalar, 2}, 200000, t));
+      t2
+        = std::min(t2, long_solve(c, v, {Kernel::scalar, 2}, 200000, t, false));
     }
     std::printf("\nSynchronisation: a sweep of one contact per block takes "
                 "%.2f us on 1 thread and %.2f us on 2 (two synchronisations "
-                "per sweep): %.2f us per sweep of two threads, %.1f %% of "
+                "per sweep; no back-off to one thread): %.2f us per sweep of "
+                "two threads, %.1f %% of "
                 "a scalar sweep of the settled problem on 1 thread\n",
                 1e6 * t1,
                 1e6 * t2,

@@ -21,7 +21,17 @@ add_library(slump_dem
 )
 target_include_directories(slump_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(slump_dem slump_common Threads::Threads)
+# METIS (deal.II's, Debian's libmetis-dev) for the METIS partition of the
+# contact graph (Solver/Partition).
+find_path(SLUMP_METIS_INCLUDE_DIR metis.h HINTS ${DEAL_II_METIS_INCLUDE_DIRS})
+find_library(SLUMP_METIS_LIBRARY metis HINTS ${DEAL_II_METIS_LIBRARIES})
+if(NOT SLUMP_METIS_INCLUDE_DIR OR NOT SLUMP_METIS_LIBRARY)
+  message(FATAL_ERROR "slump-dem needs METIS (on Debian 12: apt-get install "
+    "libmetis-dev, or run scripts/setup.sh)")
+endif()
+target_include_directories(slump_dem PRIVATE ${SLUMP_METIS_INCLUDE_DIR})
+target_link_libraries(slump_dem slump_common Threads::Threads
+  ${SLUMP_METIS_LIBRARY})
 slump_setup_target(slump_dem)
 # The NSGS kernels (nsgs_kernels.h): the scalar one for any processor, and
 # where the compiler can target them an AVX2 and an AVX-512 kernel, each in

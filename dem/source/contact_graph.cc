@@ -2,6 +2,8 @@
 
 #include <slump/dem/contact_graph.h>
 
+#include <metis.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,11 +17,13 @@ namespace slump::dem
   // four of its neighbours (E, NW, N, NE) so that every pair is seen once.
   void ContactGraph::find_pairs(const Disks             &disks,
                                 const std::vector<Wall> &walls,
-                                const double             rough)
+                                const double             rough,
+                                const double             alert)
   {
     new_a.clear();
     new_b.clear();
     new_wall.clear();
+    new_close.clear();
     const std::size_t n = disks.size();
     if (n == 0)
       return;
@@ -66,12 +70,15 @@ namespace slump::dem
     auto test = [&](const std::uint32_t p, const std::uint32_t q)
     {
       const double dx = disks.x[q] - disks.x[p], dy = disks.y[q] - disks.y[p];
+      const double d2    = dx * dx + dy * dy;
       const double reach = disks.radius[p] + disks.radius[q] + rough;
-      if (dx * dx + dy * dy <= reach * reach)
+      if (d2 <= reach * reach)
       {
+        const double close = disks.radius[p] + disks.radius[q] + alert;
         new_a.push_back(std::min(p, q));
         new_b.push_back(std::max(p, q));
         new_wall.push_back(0);
+        new_close.push_back(d2 <= close * close);
       }
     };
     for (std::size_t cy = 0; cy < ncy; ++cy)
@@ -100,13 +107,17 @@ namespace slump::dem
     for (std::size_t w = 0; w < walls.size(); ++w)
       if (walls[w].active)
         for (std::size_t k = 0; k < n; ++k)
-          if (wall_gap(walls[w], disks.x[k], disks.y[k], disks.radius[k]).gap
-              <= rough)
+        {
+          const double gap
+            = wall_gap(walls[w], disks.x[k], disks.y[k], disks.radius[k]).gap;
+          if (gap <= rough)
           {
             new_a.push_back(std::uint32_t(k));
             new_b.push_back(std::uint32_t(w));
             new_wall.push_back(1);
+            new_close.push_back(gap <= alert);
           }
+        }
   }
 
   void ContactGraph::fine_test(const Disks             &d,
@@ -167,14 +178,94 @@ namespace slump::dem
       }
   }
 
+  void ContactGraph::split(const Disks               &disks,
+                           const Partition            partition,
+                           std::vector<std::uint8_t> &side)
+  {
+    const std::size_t n = disks.size(), np = new_a.size();
+    side.assign(n, 0);
+    if (n < 2)
+      return;
+    if (partition == Partition::metis)
+    {
+      // The graph of the close disk pairs; a disk weighs its close pairs
+      // (walls included), so balanced weights are balanced blocks.
+      std::vector<idx_t> xadj(n + 1, 0), adjncy, vwgt(n, 1), part(n, 0);
+      for (std::size_t p = 0; p < np; ++p)
+        if (new_close[p])
+        {
+          ++vwgt[new_a[p]];
+          if (!new_wall[p])
+          {
+            ++vwgt[new_b[p]];
+            ++xadj[new_a[p] + 1];
+            ++xadj[new_b[p] + 1];
+          }
+        }
+      for (std::size_t k = 0; k < n; ++k)
+        xadj[k + 1] += xadj[k];
+      adjncy.resize(xadj[n]);
+      std::vector<idx_t> fill(xadj.begin(), xadj.end() - 1);
+      for (std::size_t p = 0; p < np; ++p)
+        if (new_close[p] && !new_wall[p])
+        {
+          adjncy[fill[new_a[p]]++] = idx_t(new_b[p]);
+          adjncy[fill[new_b[p]]++] = idx_t(new_a[p]);
+        }
+      idx_t nv = idx_t(n), ncon = 1, nparts = 2, cut = 0;
+      idx_t options[METIS_NOPTIONS];
+      METIS_SetDefaultOptions(options);
+      options[METIS_OPTION_SEED] = 1; // deterministic
+      if (METIS_PartGraphRecursive(&nv,
+                                   &ncon,
+                                   xadj.data(),
+                                   adjncy.data(),
+                                   vwgt.data(),
+                                   nullptr,
+                                   nullptr,
+                                   &nparts,
+                                   nullptr,
+                                   nullptr,
+                                   options,
+                                   &cut,
+                                   part.data())
+          != METIS_OK)
+        throw std::runtime_error("contact graph: METIS could not partition "
+                                 "the disks");
+      for (std::size_t k = 0; k < n; ++k)
+        side[k] = std::uint8_t(part[k]);
+      return;
+    }
+    // The spatial split: across the longer side of the packing, at the
+    // median of the close pairs' midpoints (of the disks' centres if there
+    // is no close pair).
+    const auto [x0, x1] = std::minmax_element(disks.x.begin(), disks.x.end());
+    const auto [y0, y1] = std::minmax_element(disks.y.begin(), disks.y.end());
+    const std::vector<double> &c = *x1 - *x0 >= *y1 - *y0 ? disks.x : disks.y;
+    std::vector<double>        mid;
+    mid.reserve(np);
+    for (std::size_t p = 0; p < np; ++p)
+      if (new_close[p])
+        mid.push_back(new_wall[p] ? c[new_a[p]]
+                                  : 0.5 * (c[new_a[p]] + c[new_b[p]]));
+    if (mid.empty())
+      mid = c;
+    std::nth_element(mid.begin(), mid.begin() + mid.size() / 2, mid.end());
+    const double cut = mid[mid.size() / 2];
+    for (std::size_t k = 0; k < n; ++k)
+      side[k] = c[k] < cut ? 0 : 1;
+  }
+
   void ContactGraph::rebuild(const Disks             &disks,
                              const std::vector<Wall> &walls,
                              const double             rough,
                              const double             bond,
                              const double             gravity,
-                             const bool               new_pair_cohesive)
+                             const bool               new_pair_cohesive,
+                             const double             alert,
+                             const Partition          partition)
   {
-    find_pairs(disks, walls, rough);
+    find_pairs(disks, walls, rough, alert);
     const std::size_t n = disks.size(), np = new_a.size();
 
     // Warm start across the rebuild: the old pairs by disk a (CSR), then a
@@ -215,16 +306,9 @@ namespace slump::dem
                                : 0.;
     }
 
-    // Blocks: disks left and right of the median abscissa.
-    std::vector<std::uint8_t> side(n, 0);
-    if (n > 1)
-    {
-      std::vector<double> xs(disks.x);
-      std::nth_element(xs.begin(), xs.begin() + n / 2, xs.end());
-      const double cut = xs[n / 2];
-      for (std::size_t k = 0; k < n; ++k)
-        side[k] = disks.x[k] < cut ? 0 : 1;
-    }
+    // Blocks: the two sides of the partition.
+    std::vector<std::uint8_t> side;
+    split(disks, partition, side);
     // Slots: block 0 then block 1, each in the cell order of detection.
     slot_of.resize(n);
     {

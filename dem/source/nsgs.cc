@@ -179,8 +179,14 @@ namespace slump::dem
       unsigned       expected = g - 1;
       if (claimed.compare_exchange_strong(expected, g))
         return true;
-      while (done.load(std::memory_order_acquire) != g)
-        cpu_relax();
+      // The worker took it: wait for it, spinning, and after a while
+      // letting the scheduler run it should it share this core.
+      for (unsigned spins = 0; done.load(std::memory_order_acquire) != g;
+           ++spins)
+        if (spins < 4096)
+          cpu_relax();
+        else
+          std::this_thread::yield();
       return false;
     }
   };
@@ -245,6 +251,12 @@ namespace slump::dem
     if (two_threads && !workers)
       workers = std::make_unique<Workers>();
 
+    // The second thread joins after the first check that fails, unless it
+    // was found not to pay in the last sweeps (see below).
+    bool     dense = false;         // a check failed in this step
+    double   own = 0., waited = 0.; // s, over the shared sweeps of a window
+    unsigned window = 0, missed = 0;
+
     const double tol = p.tolerance;
     result.converged = false;
     bool shared      = false; // the second thread joined this step
@@ -257,11 +269,13 @@ namespace slump::dem
       BlockTask task[3];
       for (unsigned b = 0; b < 3; ++b)
         task[b] = {&c, &v, &order[b], check ? checks : plain, p.relaxation};
-      QuadSums q[3];
+      QuadSums          q[3];
+      Clock::time_point t0;
       if (shared)
       {
         workers->start(task[1]);
         ++counters.shared_sweeps;
+        t0 = Clock::now();
       }
       for (unsigned block = 0; block < 3; ++block)
       {
@@ -269,10 +283,13 @@ namespace slump::dem
         // sweeps it now if the worker has not started it.
         if (block == 1 && shared)
         {
-          const auto t0   = Clock::now();
+          const auto t1   = Clock::now();
           const bool mine = workers->take_over();
-          counters.wait_time
-            += std::chrono::duration<double>(Clock::now() - t0).count();
+          const auto t2   = Clock::now();
+          own += std::chrono::duration<double>(t1 - t0).count();
+          waited += std::chrono::duration<double>(t2 - t1).count();
+          missed += mine;
+          ++window;
           if (!mine)
           {
             q[1] = workers->sums;
@@ -280,6 +297,35 @@ namespace slump::dem
           }
         }
         sweep_block(task[block], q[block]);
+      }
+      if (window == 32)
+      {
+        // Two threads pay when the second one sweeps its block in about
+        // the time the caller sweeps its own. If over 32 sweeps the caller
+        // waited more than a quarter of its own time for it (the worker
+        // was descheduled: more threads than free cores), or swept block 1
+        // itself in half of them (the worker did not get a core), the
+        // solver goes on with one thread for 256 dense sweeps, twice as
+        // many after each such failure (up to 16,384), and back to 256
+        // after a success. The result is the same either way.
+        counters.wait_time += waited;
+        if (p.thread_backoff && (waited > 0.25 * own || 2 * missed > window))
+        {
+          shared  = false;
+          skip    = backoff;
+          backoff = std::min(2 * backoff, 16384u);
+          ++counters.backoffs;
+        }
+        else
+          backoff = 256;
+        own = waited = 0.;
+        window = missed = 0;
+      }
+      else if (dense && !shared && two_threads)
+      {
+        // One thread for now: count down to the next try.
+        skip   = skip > 0 ? skip - 1 : 0;
+        shared = skip == 0;
       }
       result.sweeps = sweep;
       if (!check)
@@ -313,8 +359,11 @@ namespace slump::dem
         break;
       }
       // Not converged at a check: a dense step, the second thread joins.
-      shared = two_threads;
+      if (!dense)
+        shared = two_threads && skip == 0;
+      dense = true;
     }
+    counters.wait_time += waited;
     result.updates = std::uint64_t(result.sweeps) * c.size();
     return result;
   }

@@ -142,6 +142,17 @@ namespace slump::dem
                       "kernels give the same result bit for bit; the one "
                       "used is printed in the log and written to "
                       "summary.json.");
+    prm.declare_entry("Partition",
+                      "spatial",
+                      Selection("spatial|metis"),
+                      "The split of the disks into the two blocks of the "
+                      "sweep (swept at once on two threads, the contacts "
+                      "across them after): spatial, across the longer side "
+                      "of the packing at the median of the close contacts, "
+                      "or metis, METIS's bisection of the contact graph "
+                      "(the smallest interface, at about 1 ms per rough-"
+                      "list rebuild). The split sets the order of the "
+                      "sweep, so the two give different realisations.");
     prm.declare_entry("Seed",
                       "1",
                       Integer(0),
@@ -284,7 +295,9 @@ namespace slump::dem
     s.solver.relaxation     = prm.get_double("Relaxation");
     s.solver.threads        = prm.get_integer("Threads");
     s.solver.kernel         = kernel_from_name(prm.get("Kernel"));
-    s.seed                  = prm.get_integer("Seed");
+    s.solver.partition
+      = prm.get("Partition") == "metis" ? Partition::metis : Partition::spatial;
+    s.seed = prm.get_integer("Seed");
     prm.leave_subsection();
 
     prm.enter_subsection("Detection");

@@ -87,7 +87,9 @@ namespace slump::dem
                           prm.rough_distance * rmax,
                           prm.law.bond,
                           prm.gravity,
-                          !prm.law.cohesion_existing_only);
+                          !prm.law.cohesion_existing_only,
+                          prm.alert_distance * rmax,
+                          prm.solver.partition);
     rebuild_needed      = false;
     steps_since_rebuild = 0;
     x_rebuild           = sys.disks.x;
@@ -140,7 +142,9 @@ namespace slump::dem
                             rough,
                             prm.law.bond,
                             prm.gravity,
-                            cohesion_on && !prm.law.cohesion_existing_only);
+                            cohesion_on && !prm.law.cohesion_existing_only,
+                            alert,
+                            prm.solver.partition);
       rebuild_needed      = false;
       steps_since_rebuild = 0;
       x_rebuild           = sys.disks.x;

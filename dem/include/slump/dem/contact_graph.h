@@ -8,15 +8,21 @@
 // (wall = true, b the wall's index). The pairs carry the impulses of the
 // previous step (the warm start) and the cohesion flag across rebuilds.
 //
-// Ordering. The disks are split at the median abscissa into two blocks; a
-// pair whose bodies lie in one block belongs to it, a pair across the cut to
-// the interface block. Within each block the pairs are sorted by a greedy
-// colouring of the contact graph (no two pairs of a colour share a disk), so
-// that consecutive updates of a sweep are independent and the processor can
-// overlap them; the two blocks share no disk and can be swept by two threads
-// at once, the interface after them. The colouring changes neither the
-// mathematics nor the result of a sweep: the updates inside one colour
-// commute exactly.
+// Ordering. The disks are split into two blocks of equal work; a pair whose
+// bodies lie in one block belongs to it, a pair across the cut to the
+// interface block. The work of a block is the number of its pairs in the
+// step's problem, estimated at the rebuild by the close pairs (gap within
+// the alert distance). Two partitions: a spatial split (the default),
+// across the longer side of the packing at the median of the close pairs'
+// midpoints, and METIS's bisection of the graph of close pairs (vertex
+// weight: a disk's close pairs), which minimises the interface. Within
+// each block the pairs are sorted by a greedy colouring of the contact
+// graph (no two pairs of a colour share a disk), so that consecutive
+// updates of a sweep are independent and a kernel can solve a colour's
+// contacts side by side; the two blocks share no disk and can be swept by
+// two threads at once, the interface after them. The colouring changes
+// neither the mathematics nor the result of a sweep: the updates inside one
+// colour commute exactly.
 
 #include <slump/dem/disks.h>
 #include <slump/dem/wall.h>
@@ -26,6 +32,13 @@
 
 namespace slump::dem
 {
+  /// How the disks are split into the two blocks of the sweep.
+  enum class Partition
+  {
+    spatial, // at the median of the close pairs along the longer side
+    metis    // METIS's bisection of the graph of close pairs
+  };
+
   struct Segment
   {
     unsigned block, colour;
@@ -59,13 +72,16 @@ namespace slump::dem
     /// Rebuild from the disks and active walls: every pair with a gap below
     /// rough_distance. Impulses and cohesion flags of pairs that were in the
     /// old list are kept; new pairs get zero impulses and the cohesion flag
-    /// new_pair_cohesive. adhesion_bond: the Bond number for F_adh.
+    /// new_pair_cohesive. bond: the Bond number for F_adh. The blocks
+    /// balance the close pairs (gap <= alert_distance).
     void rebuild(const Disks             &disks,
                  const std::vector<Wall> &walls,
                  double                   rough_distance,
                  double                   bond,
                  double                   gravity,
-                 bool                     new_pair_cohesive);
+                 bool                     new_pair_cohesive,
+                 double                   alert_distance = 0.,
+                 Partition                partition      = Partition::spatial);
 
     /// The fine test of every pair at the middle configuration
     /// q_m = q + s v (s = (1 - theta) h): its gap, the unit normal (from a
@@ -81,10 +97,15 @@ namespace slump::dem
   private:
     void find_pairs(const Disks             &disks,
                     const std::vector<Wall> &walls,
-                    double                   rough_distance);
+                    double                   rough_distance,
+                    double                   alert_distance);
+    /// side[k]: the block of disk k (0 or 1), from the new pairs.
+    void split(const Disks               &disks,
+               Partition                  partition,
+               std::vector<std::uint8_t> &side);
     // Scratch, kept to avoid reallocations.
     std::vector<std::uint32_t> cell_start, cell_disks, new_a, new_b;
     std::vector<double>        xm, ym; // middle configuration
-    std::vector<std::uint8_t>  new_wall;
+    std::vector<std::uint8_t>  new_wall, new_close;
   };
 } // namespace slump::dem

@@ -22,8 +22,10 @@
 // joins a step after its first convergence check (a settled packing
 // converges there and never wakes it); when it has not started its block by
 // the time the caller is done with block 0 (the other core busy), the
-// caller sweeps block 1 itself. Either way every block is swept once, in
-// the same order: the result is the same bit for bit on 1 and 2 threads.
+// caller sweeps block 1 itself, and when the caller keeps waiting for it
+// (more threads than free cores) the solver goes back to one thread for a
+// while (solve()). Either way every block is swept once, in the same order:
+// the result is the same bit for bit on 1 and 2 threads.
 //
 // Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
 // first_check sweeps and then every check_interval sweeps (a check sweep
@@ -36,6 +38,7 @@
 // and the step has converged when all three are below the tolerance. The
 // residual reported is the largest of the three.
 
+#include <slump/dem/contact_graph.h>
 #include <slump/dem/contact_set.h>
 #include <slump/dem/nsgs_kernels.h>
 #include <slump/dem/rng.h>
@@ -57,6 +60,11 @@ namespace slump::dem
     double   relaxation     = 1.;
     unsigned threads        = 2; // 1 or 2
     Kernel   kernel         = Kernel::automatic;
+    // Go back to one thread for a while when the second one does not pay
+    // (NsgsSolver::solve); false only to measure two threads regardless.
+    bool thread_backoff = true;
+    // How the disks are split into the two blocks (contact_graph.h).
+    Partition partition = Partition::spatial;
 
     /// Throws std::invalid_argument naming the first bad entry (a kernel
     /// this processor or build lacks included).
@@ -81,6 +89,7 @@ namespace slump::dem
     std::uint64_t shared_sweeps = 0;  // sweeps with the second thread asked
     std::uint64_t worker_blocks = 0;  // blocks 1 swept by the second thread
     double        wait_time     = 0.; // s the caller waited for block 1
+    std::uint64_t backoffs      = 0;  // pauses on one thread
   };
 
   class NsgsSolver
@@ -109,5 +118,8 @@ namespace slump::dem
     struct Workers;
     std::unique_ptr<Workers> workers;
     ThreadStatistics         counters;
+    // Dense sweeps left on one thread after two were found not to pay, and
+    // the length of the next such pause.
+    unsigned skip = 0, backoff = 256;
   };
 } // namespace slump::dem
