@@ -541,6 +541,7 @@ namespace slump::dem
             {"Solver/First check", double(p.solver.first_check)},
             {"Solver/Check interval", double(p.solver.check_interval)},
             {"Solver/Relaxation", p.solver.relaxation},
+            {"Solver/Partition", double(int(p.solver.partition))},
             {"Column/Rest criterion", c.rest_criterion},
             {"Column/Minimum preparation time", c.min_preparation_time},
             {"Column/Maximum preparation time", c.max_preparation_time},

@@ -35,7 +35,7 @@ namespace slump::dem
     if (lanes_used == 8)
       return;
     // The idle lanes of the last block: both bodies the idle slot, every
-    // constant and impulse zero.
+    // constant and impulse zero but 1/W = 1 (the check sweeps use W).
     PackedBlock        &P  = storage[used_blocks - 1];
     const std::uint32_t at = 4 * idle[segments.back().block];
     for (unsigned l = lanes_used; l < 8; ++l)
@@ -47,16 +47,13 @@ namespace slump::dem
                         P.lj,
                         P.si,
                         P.sj,
-                        P.inv_wnn,
-                        P.inv_wtt,
                         P.offset,
                         P.cohesion,
                         P.mu,
-                        P.wnn,
-                        P.wtt,
                         P.r_n,
                         P.r_t})
         f[l] = 0.;
+      P.inv_wnn[l] = P.inv_wtt[l] = 1.;
     }
     lanes_used = 8;
   }

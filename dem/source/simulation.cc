@@ -271,8 +271,6 @@ namespace slump::dem
                               p,
                               g.nx[p],
                               g.ny[p],
-                              g.wnn[p],
-                              g.wtt[p],
                               g.inv_wnn[p],
                               g.inv_wtt[p],
                               c_n,

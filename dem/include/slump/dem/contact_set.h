@@ -4,15 +4,15 @@
 // per step by the assembly (Simulation::assemble).
 //
 // The contacts are stored in the order of the contact graph (block, then
-// colour), eight at a time in blocks of eight lanes (PackedBlock, 1 kB):
+// colour), eight at a time in blocks of eight lanes (PackedBlock, 896 bytes):
 // every field a kernel reads for its eight contacts side by side, so that a
 // kernel needs a single pointer and every field is one aligned load at a
 // fixed displacement (one 512-bit load for AVX-512, two 256-bit ones for
 // AVX2, eight scalar ones for the scalar kernel: the same layout for every
 // kernel). Each colour segment is padded to whole blocks with idle lanes
-// (every constant zero, both bodies the block's idle slot, at rest with
-// zero inverse mass: the local solve returns r = 0 and leaves the slot
-// unchanged), so no kernel has a scalar tail. The contacts of a colour
+// (both bodies the block's idle slot, at rest with zero inverse mass, every
+// constant zero but 1/W = 1: the local solve returns r = 0 and leaves the
+// slot unchanged), so no kernel has a scalar tail. The contacts of a colour
 // share no body, so the lanes of a block never collide; the overflow
 // colour (63), which may hold dependent contacts, gets one contact per
 // block.
@@ -61,7 +61,6 @@ namespace slump::dem
     double        offset[8];              // normal_offset(c_n, F_adh h, 1/W_nn)
     double        cohesion[8];            // F_adh h (0: not cohesive)
     double        mu[8];
-    double        wnn[8], wtt[8]; // for the Quad check
     double        r_n[8], r_t[8]; // impulses, N s / m
   };
 
@@ -111,15 +110,13 @@ namespace slump::dem
     void end_segment();
 
     /// Append one contact between slots i and j (levers: their BodyLever)
-    /// with the local Delassus matrix diag(w_nn, w_tt), its inverse, the
+    /// with the inverse of the local Delassus matrix diag(W_nn, W_tt), the
     /// law's offset c_n, F_adh h and mu, and the warm-start impulses.
     void push_back(std::uint32_t    i,
                    std::uint32_t    j,
                    std::uint32_t    pair,
                    double           nx,
                    double           ny,
-                   double           w_nn,
-                   double           w_tt,
                    double           inv_w_nn,
                    double           inv_w_tt,
                    double           c_n,
@@ -193,8 +190,6 @@ namespace slump::dem
                                     const std::uint32_t pair_,
                                     const double        nx,
                                     const double        ny,
-                                    const double        w_nn,
-                                    const double        w_tt,
                                     const double        inv_w_nn,
                                     const double        inv_w_tt,
                                     const double        c_n,
@@ -222,8 +217,6 @@ namespace slump::dem
     P.offset[l]      = normal_offset(c_n, cohesion, inv_w_nn);
     P.cohesion[l]    = cohesion;
     P.mu[l]          = mu;
-    P.wnn[l]         = w_nn;
-    P.wtt[l]         = w_tt;
     P.r_n[l]         = r_n;
     P.r_t[l]         = r_t;
     lane_of.push_back(std::uint32_t(8 * (used_blocks - 1) + l));

@@ -42,7 +42,8 @@ namespace slump::dem::sweep
   /// The local updates of the lanes [l, l + width) of block P: the two
   /// bodies' local velocities, the local solve (contact_law.h), the
   /// relaxation, the impulses back to the bodies and, in a check sweep,
-  /// the Quad terms: dV = W (r - r'), rbar = (r + r') / 2, active lanes
+  /// the Quad terms: dV = W (r - r') with W = 1 / (1/W) (the blocks hold
+  /// the inverses only), rbar = (r + r') / 2, active lanes
   /// rbar != 0 (idle lanes have rbar = 0 and add nothing).
   template <class L, bool check, bool relax>
   inline void update_lanes(double                 *base,
@@ -99,8 +100,9 @@ namespace slump::dem::sweep
     if (check)
     {
       const V half   = L::broadcast(0.5);
-      const V wn     = L::load(P.wnn + l);
-      const V wt     = L::load(P.wtt + l);
+      const V one    = L::broadcast(1.);
+      const V wn     = one / L::load(P.inv_wnn + l);
+      const V wt     = one / L::load(P.inv_wtt + l);
       const V dvn    = wn * dn;
       const V dvt    = wt * dt;
       const V bn     = half * (rn1 + rn0);
@@ -139,7 +141,7 @@ namespace slump::dem::sweep
                     QuadSums    &sums)
   {
     static_assert(sizeof(BodySlot) == 4 * sizeof(double));
-    static_assert(sizeof(PackedBlock) == 64 * 16);
+    static_assert(sizeof(PackedBlock) == 64 * 14);
     using V                  = typename L::Value;
     constexpr unsigned width = L::width, groups = 8 / width;
     double *const      base = &slots[0].vx;
