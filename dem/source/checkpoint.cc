@@ -233,6 +233,8 @@ namespace slump::dem
     r.get(g.inv_wtt);
     r.get(g.slot_of);
     r.get(g.segments);
+    g.renew_identity();         // a list of its own: the next step's contacts
+    contact_set = ContactSet(); // are assembled anew
     for (unsigned k = 0; k < 3; ++k)
       g.n_colours[k] = r.get<unsigned>();
     stats = r.get<RunStatistics>();

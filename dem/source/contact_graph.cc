@@ -5,6 +5,7 @@
 #include <metis.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -178,6 +179,12 @@ namespace slump::dem
       }
   }
 
+  void ContactGraph::renew_identity()
+  {
+    static std::atomic<std::uint64_t> lists{0};
+    identity = ++lists;
+  }
+
   void ContactGraph::split(const Disks               &disks,
                            const Partition            partition,
                            std::vector<std::uint8_t> &side)
@@ -265,12 +272,14 @@ namespace slump::dem
                              const double             alert,
                              const Partition          partition)
   {
+    renew_identity();
     find_pairs(disks, walls, rough, alert);
     const std::size_t n = disks.size(), np = new_a.size();
 
-    // Warm start across the rebuild: the old pairs by disk a (CSR), then a
+    // Warm start across the rebuild: the old pairs by disk a (CSR, with
+    // their other body b and wall flag side by side as one key), then a
     // short scan for each new pair.
-    std::vector<std::uint32_t> start(n + 1, 0), old_of(size());
+    std::vector<std::uint32_t> start(n + 1, 0), old_of(size()), old_key(size());
     for (std::size_t p = 0; p < size(); ++p)
       if (a[p] < n)
         ++start[a[p] + 1];
@@ -280,24 +289,26 @@ namespace slump::dem
       std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
       for (std::size_t p = 0; p < size(); ++p)
         if (a[p] < n)
+        {
+          old_key[fill[a[p]]]  = 2 * b[p] + wall[p];
           old_of[fill[a[p]]++] = std::uint32_t(p);
+        }
     }
     std::vector<double>       rn(np, 0.), rt(np, 0.), adh(np, 0.);
     std::vector<std::uint8_t> coh(np, new_pair_cohesive ? 1 : 0);
     for (std::size_t p = 0; p < np; ++p)
     {
-      const std::uint32_t k = new_a[p];
+      const std::uint32_t k   = new_a[p];
+      const std::uint32_t key = 2 * new_b[p] + new_wall[p];
       for (std::uint32_t s = start[k]; s < start[k + 1]; ++s)
-      {
-        const std::uint32_t o = old_of[s];
-        if (b[o] == new_b[p] && wall[o] == new_wall[p])
+        if (old_key[s] == key)
         {
-          rn[p]  = r_n[o];
-          rt[p]  = r_t[o];
-          coh[p] = cohesive[o];
+          const std::uint32_t o = old_of[s];
+          rn[p]                 = r_n[o];
+          rt[p]                 = r_t[o];
+          coh[p]                = cohesive[o];
           break;
         }
-      }
       const double m_other = new_wall[p]
                                ? std::numeric_limits<double>::infinity()
                                : disks.mass[new_b[p]];

@@ -3,11 +3,14 @@
 
 namespace slump::dem
 {
-  void ContactSet::clear(const bool cone, const std::uint32_t idle_slot[3])
+  void ContactSet::clear(const bool          cone,
+                         const std::uint32_t idle_slot[3],
+                         const std::uint64_t graph)
   {
+    previous = graph != 0 && graph == graph_id ? count : 0;
+    graph_id = graph;
+    count    = 0;
     segments.clear();
-    pair.clear();
-    lane_of.clear();
     used_blocks  = 0;
     lanes_used   = 8;
     shifted_cone = cone;

@@ -50,7 +50,7 @@ namespace slump::dem
     const auto  &g = sim.graph();
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      if (g.wall[c.pair[k]] || c.r_n(k) == 0.)
+      if (g.wall[c.pair(k)] || c.r_n(k) == 0.)
         continue;
       ++result.n_contacts;
       if (c.cohesion(k) > 0. && c.r_n(k) < 0.)

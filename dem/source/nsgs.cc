@@ -207,11 +207,11 @@ namespace slump::dem
     for (std::size_t b = 0; b < c.n_blocks(); ++b)
     {
       const PackedBlock &P = c.blocks()[b];
+      // Every lane, without a branch: a lane without impulse (an idle one
+      // too) adds zeros.
       for (unsigned l = 0; l < 8; ++l)
       {
         const double dn = P.r_n[l], dt = P.r_t[l];
-        if (dn == 0. && dt == 0.)
-          continue; // idle lanes too
         double      *A  = base + P.at_i[l];
         double      *B  = base + P.at_j[l];
         const double px = dn * P.nx[l] + dt * P.ny[l];

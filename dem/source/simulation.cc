@@ -200,7 +200,7 @@ namespace slump::dem
     // (contact_set.h), then one per wall contact.
     const std::uint32_t idle[3]
       = {std::uint32_t(n), std::uint32_t(n + 1), std::uint32_t(n + 2)};
-    contact_set.clear(shifted, idle);
+    contact_set.clear(shifted, idle, g.identity);
     slots.assign(n + 3, BodySlot{0., 0., 0., 0.});
     slot_levers.assign(n + 3, BodyLever{0., 0.});
     for (std::size_t k = 0; k < n; ++k)
@@ -325,20 +325,25 @@ namespace slump::dem
       w.qx += h * w.vx;
       w.qy += h * w.vy;
     }
-    const auto &c = contact_set;
+    const auto  &c         = contact_set;
+    const double cone      = c.shifted_cone ? 1. : 0.;
+    unsigned     counts[4] = {0, 0, 0, 0};
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      contact_graph.r_n[c.pair[k]] = c.r_n(k);
-      contact_graph.r_t[c.pair[k]] = c.r_t(k);
-      diagnostics.compressive += c.r_n(k) > 0.;
-      diagnostics.tensile += c.r_n(k) < 0.;
-      diagnostics.cohesive += c.cohesion(k) > 0.;
-      const double s
-        = c.mu(k)
-          * std::max(c.r_n(k) + (c.shifted_cone ? c.cohesion(k) : 0.), 0.);
-      diagnostics.sliding += s > 0. && std::abs(c.r_t(k)) >= s * (1. - 1e-12);
+      const double r_n = c.r_n(k), r_t = c.r_t(k), coh = c.cohesion(k);
+      contact_graph.r_n[c.pair(k)] = r_n;
+      contact_graph.r_t[c.pair(k)] = r_t;
+      const double s               = c.mu(k) * std::max(r_n + cone * coh, 0.);
+      counts[0] += r_n > 0.;
+      counts[1] += r_n < 0.;
+      counts[2] += coh > 0.;
+      counts[3] += (s > 0.) & (std::abs(r_t) >= s * (1. - 1e-12));
     }
-    diagnostics.contacts = unsigned(c.size());
+    diagnostics.compressive = counts[0];
+    diagnostics.tensile     = counts[1];
+    diagnostics.cohesive    = counts[2];
+    diagnostics.sliding     = counts[3];
+    diagnostics.contacts    = unsigned(c.size());
     ++n_steps;
     current_time += h;
     diagnostics.step = n_steps;
@@ -355,7 +360,7 @@ namespace slump::dem
     {
       if (c.r_n(k) == 0. && c.r_t(k) == 0.)
         continue;
-      const std::uint32_t p = c.pair[k];
+      const std::uint32_t p = c.pair(k);
       ContactForce        f;
       // Disk-disk: the normal points from a to b; wall: to the disk a.
       const bool wall    = contact_graph.wall[p];
@@ -381,7 +386,7 @@ namespace slump::dem
     for (std::size_t k = 0; k < c.size(); ++k)
       if (c.cohesion(k) > 0. && c.r_n(k) < 0.)
       {
-        const std::uint32_t p = c.pair[k];
+        const std::uint32_t p = c.pair(k);
         ++count[contact_graph.a[p]];
         if (!contact_graph.wall[p])
           ++count[contact_graph.b[p]];
@@ -396,7 +401,7 @@ namespace slump::dem
     for (std::size_t k = 0; k < c.size(); ++k)
       if (c.r_n(k) != 0.)
       {
-        const std::uint32_t p = c.pair[k];
+        const std::uint32_t p = c.pair(k);
         ++count[contact_graph.a[p]];
         if (!contact_graph.wall[p])
           ++count[contact_graph.b[p]];

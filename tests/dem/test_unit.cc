@@ -366,7 +366,7 @@ TEST(DemLaws, CohesionOnlyForExistingContacts)
     bool        first = false, second = false;
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      const auto p_ = c.pair[k];
+      const auto p_ = c.pair(k);
       if (g.a[p_] == 0 && g.b[p_] == 1)
         first = c.cohesion(k) > 0.;
       if (g.a[p_] == 1 && g.b[p_] == 2)

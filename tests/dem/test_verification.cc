@@ -223,7 +223,7 @@ TEST(DemVerification, StackedDisksFloorImpulseEqualsWeight)
   const auto &c             = sim.contacts();
   double      floor_impulse = 0.;
   for (std::size_t k = 0; k < c.size(); ++k)
-    if (sim.graph().wall[c.pair[k]])
+    if (sim.graph().wall[c.pair(k)])
       floor_impulse += c.r_n(k);
   const double weight_h = sim.system().disks.total_mass() * g * h;
   EXPECT_NEAR(floor_impulse, weight_h, 1e-9 * weight_h);
@@ -316,13 +316,18 @@ namespace
   }
 } // namespace
 
-// Determinism: the same seed gives bit-identical runs; two threads give the
-// same bits as one (the blocks share no disk and are summed in order).
+// Determinism: the same seed gives bit-identical runs; two threads and the
+// fastest kernel here give the same bits as the scalar kernel on one thread
+// (the blocks share no disk and are summed in order; the kernels do the
+// same arithmetic in the same order).
 TEST(DemVerification, DeterministicAndThreadIndependent)
 {
-  auto       p = cohesive_parameters();
+  auto p           = cohesive_parameters();
+  p.solver.threads = 1;
+  p.solver.kernel  = Kernel::scalar;
   Simulation a(small_rain(3), p), b(small_rain(3), p);
   p.solver.threads = 2;
+  p.solver.kernel  = available_kernels().front();
   Simulation c(small_rain(3), p);
   for (int k = 0; k < 400; ++k)
   {
@@ -333,6 +338,27 @@ TEST(DemVerification, DeterministicAndThreadIndependent)
   EXPECT_TRUE(same_state(a, b));
   EXPECT_TRUE(same_state(a, c));
   EXPECT_GT(a.last_step().contacts, 100u);
+}
+
+// The contacts of a step are assembled in place of the last step's as long
+// as they are the same pairs in the same order (ContactSet::clear); a run
+// restarted from its checkpoint at every step assembles every step anew,
+// and gives the bits of the uninterrupted run.
+TEST(DemVerification, ContactsReusedFromStepToStepAsAssembledAnew)
+{
+  const auto p    = cohesive_parameters();
+  const auto file = std::string(::testing::TempDir()) + "dem_every_step.bin";
+  Simulation full(small_rain(3), p), restarted(small_rain(3), p);
+  for (int k = 0; k < 400; ++k)
+  {
+    full.step();
+    restarted.write_checkpoint(file);
+    restarted.read_checkpoint(file); // the same state, the contacts anew
+    restarted.step();
+    ASSERT_TRUE(same_state(full, restarted)) << "step " << k;
+  }
+  EXPECT_TRUE(same_state(full, restarted));
+  EXPECT_GT(full.last_step().contacts, 100u);
 }
 
 // Restart: a run checkpointed at step 250 and continued from the file

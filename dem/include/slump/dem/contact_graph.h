@@ -62,7 +62,12 @@ namespace slump::dem
     // to separate memory (no false sharing) and neighbours sit together.
     std::vector<std::uint32_t> slot_of;
     std::vector<Segment>       segments; // block-colour ranges
-    unsigned                   n_colours[3] = {0, 0, 0};
+    /// Changes at every rebuild (unique in the process; 0: never built),
+    /// so that the step's contacts can tell they come from the same list.
+    std::uint64_t identity = 0;
+    /// A new identity (after the list was replaced, e.g. by a checkpoint).
+    void     renew_identity();
+    unsigned n_colours[3] = {0, 0, 0};
 
     std::size_t size() const
     {

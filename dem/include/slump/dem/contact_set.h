@@ -78,12 +78,17 @@ namespace slump::dem
   {
   public:
     std::vector<ContactSegment> segments;
-    std::vector<std::uint32_t>  pair; // per contact: index in the graph
-    bool shifted_cone = false;        // threshold mu (r_n + F_adh h)
+    bool shifted_cone = false; // threshold mu (r_n + F_adh h)
 
     std::size_t size() const
     {
-      return pair.size();
+      return count;
+    }
+
+    /// Contact k's index in the contact graph.
+    std::uint32_t pair(std::size_t k) const
+    {
+      return pairs[k];
     }
 
     /// The packed blocks (segments give their ranges).
@@ -101,8 +106,16 @@ namespace slump::dem
     }
 
     /// Start a new step: no contacts; the idle lanes of block b of the
-    /// sweep will point at body slot idle_slot[b].
-    void clear(bool shifted_cone, const std::uint32_t idle_slot[3]);
+    /// sweep will point at body slot idle_slot[b]. graph: the identity of
+    /// the contact graph the step's contacts come from
+    /// (ContactGraph::identity; 0: none). Until the step's contacts depart
+    /// from the last step's, pushed in the same order from the same graph,
+    /// each contact is already in its lane with its constants and its
+    /// impulses (the warm start): push_back then writes only what changes
+    /// from one step to the next (normal, offset, cohesion, mu).
+    void clear(bool                shifted_cone,
+               const std::uint32_t idle_slot[3],
+               std::uint64_t       graph = 0);
 
     /// Open the segment of one colour of one block; the contacts pushed
     /// until end_segment() belong to it.
@@ -178,9 +191,14 @@ namespace slump::dem
     }
     // Blocks [0, used_blocks) are the step's; the storage only grows, so
     // that a step writes every lane once (no clearing pass).
-    std::vector<PackedBlock>   storage;
-    std::size_t                used_blocks = 0;
-    std::vector<std::uint32_t> lane_of; // per contact: 8 x block + lane
+    std::vector<PackedBlock> storage;
+    std::size_t              used_blocks = 0;
+    // Per contact: the index in the graph and 8 x block + lane; the first
+    // count are the step's (the rest, the last step's, may be reused).
+    std::vector<std::uint32_t> pairs, lane_of;
+    std::size_t                count      = 0;
+    std::size_t                previous   = 0; // of the last step, reusable
+    std::uint64_t              graph_id   = 0;
     std::uint32_t              idle[3]    = {0, 0, 0};
     unsigned                   lanes_used = 8; // in the last block
   };
@@ -202,25 +220,38 @@ namespace slump::dem
   {
     if (lanes_used == 8)
       open_block();
-    PackedBlock   &P = storage[used_blocks - 1];
-    const unsigned l = lanes_used++;
-    P.at_i[l]        = 4 * i;
-    P.at_j[l]        = 4 * j;
-    P.nx[l]          = nx;
-    P.ny[l]          = ny;
-    P.li[l]          = lever_i.lever;
-    P.lj[l]          = lever_j.lever;
-    P.si[l]          = lever_i.spin;
-    P.sj[l]          = lever_j.spin;
-    P.inv_wnn[l]     = inv_w_nn;
-    P.inv_wtt[l]     = inv_w_tt;
-    P.offset[l]      = normal_offset(c_n, cohesion, inv_w_nn);
-    P.cohesion[l]    = cohesion;
-    P.mu[l]          = mu;
-    P.r_n[l]         = r_n;
-    P.r_t[l]         = r_t;
-    lane_of.push_back(std::uint32_t(8 * (used_blocks - 1) + l));
-    pair.push_back(pair_);
+    PackedBlock        &P    = storage[used_blocks - 1];
+    const unsigned      l    = lanes_used++;
+    const std::uint32_t lane = std::uint32_t(8 * (used_blocks - 1) + l);
+    P.nx[l]                  = nx;
+    P.ny[l]                  = ny;
+    P.offset[l]              = normal_offset(c_n, cohesion, inv_w_nn);
+    P.cohesion[l]            = cohesion;
+    P.mu[l]                  = mu;
+    if (count < previous && pairs[count] == pair_ && lane_of[count] == lane)
+      ++count; // the rest is in place since the last step
+    else
+    {
+      previous = 0; // the lanes from here on are new
+      if (count == pairs.size())
+      {
+        pairs.resize(2 * count + 64);
+        lane_of.resize(2 * count + 64);
+      }
+      pairs[count]   = pair_;
+      lane_of[count] = lane;
+      ++count;
+      P.at_i[l]    = 4 * i;
+      P.at_j[l]    = 4 * j;
+      P.li[l]      = lever_i.lever;
+      P.lj[l]      = lever_j.lever;
+      P.si[l]      = lever_i.spin;
+      P.sj[l]      = lever_j.spin;
+      P.inv_wnn[l] = inv_w_nn;
+      P.inv_wtt[l] = inv_w_tt;
+      P.r_n[l]     = r_n;
+      P.r_t[l]     = r_t;
+    }
     // The overflow colour may hold contacts that share a body: one per
     // block, so that they are solved one after the other.
     if (segments.back().colour == 63)
