@@ -403,17 +403,30 @@ main(int argc, char **argv)
     };
     std::vector<Case> cases = {{"spatial", Partition::spatial, {}, {}},
                                {"metis", Partition::metis, {}, {}}};
-    for (Case &c : cases)
-    {
-      sim.parameters().solver.partition = c.partition;
-      sim.parameters().solver.kernel    = fastest;
-      sim.invalidate_contacts();
-      const RunStatistics a = sim.statistics();
-      sim.step();
-      c.rebuild_ms = 1e3 * (sim.statistics().detection_time - a.detection_time);
-      c.problem    = sim.contacts();
-      c.slots      = sim.slot_velocities();
-    }
+    // A step without and with a rebuild, 20 of each, interleaved: the
+    // rebuild's cost is the difference of the minima.
+    double plain_ms = 1e30;
+    for (unsigned k = 0; k < 20; ++k)
+      for (Case &c : cases)
+      {
+        sim.parameters().solver.partition = c.partition;
+        sim.parameters().solver.kernel    = fastest;
+        for (const bool rebuild : {false, true})
+        {
+          if (rebuild)
+            sim.invalidate_contacts();
+          const RunStatistics a = sim.statistics();
+          sim.step();
+          const double ms
+            = 1e3 * (sim.statistics().detection_time - a.detection_time);
+          if (rebuild)
+            c.rebuild_ms = k == 0 ? ms : std::min(c.rebuild_ms, ms);
+          else
+            plain_ms = std::min(plain_ms, ms);
+        }
+        c.problem = sim.contacts();
+        c.slots   = sim.slot_velocities();
+      }
     for (unsigned round = 0; round < 3; ++round)
       for (Case &c : cases)
         for (const unsigned t : {1u, 2u})
@@ -424,11 +437,14 @@ main(int argc, char **argv)
             long_solve(c.problem, c.slots, {fastest, t}, sweeps, ts));
         }
     for (const Case &c : cases)
-      std::printf("  %-8s %s; step with the rebuild: detection %.2f ms; "
+      std::printf("  %-8s %s; a rebuild costs %.2f ms (detection of a "
+                  "step with one, best of 20, %.2f ms, without %.2f); "
                   "%.1f us/sweep on 1 thread, %.1f on 2 (%.2fx)\n",
                   c.name,
                   describe_blocks(c.problem).c_str(),
+                  c.rebuild_ms - plain_ms,
                   c.rebuild_ms,
+                  plain_ms,
                   1e6 * c.best[0],
                   1e6 * c.best[1],
                   c.best[0] / c.best[1]);

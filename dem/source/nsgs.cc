@@ -138,8 +138,13 @@ namespace slump::dem
              ++spins)
         {
           cpu_relax();
-          if (spins % 256 != 255
-              || Clock::now() - spin_start < std::chrono::microseconds(50))
+          if (spins % 256 != 255)
+            continue;
+          // Every few microseconds: let the scheduler run another thread
+          // on this core if one waits (more threads than cores), and after
+          // 50 us without work, sleep.
+          std::this_thread::yield();
+          if (Clock::now() - spin_start < std::chrono::microseconds(50))
             continue;
           std::unique_lock<std::mutex> lock(mutex);
           sleeping = true;
@@ -306,8 +311,8 @@ namespace slump::dem
         // was descheduled: more threads than free cores), or swept block 1
         // itself in half of them (the worker did not get a core), the
         // solver goes on with one thread for 256 dense sweeps, twice as
-        // many after each such failure (up to 16,384), and back to 256
-        // after a success. The result is the same either way.
+        // many after each such failure (up to 16,384), half as many after
+        // a success (down to 256). The result is the same either way.
         counters.wait_time += waited;
         if (p.thread_backoff && (waited > 0.25 * own || 2 * missed > window))
         {
@@ -317,7 +322,7 @@ namespace slump::dem
           ++counters.backoffs;
         }
         else
-          backoff = 256;
+          backoff = std::max(backoff / 2, 256u);
         own = waited = 0.;
         window = missed = 0;
       }

@@ -20,8 +20,9 @@ set(regex_negative_diameter "Rain box/Minimum diameter = -0.004")
 set(regex_negative_friction "Contact law/Friction = -0.5")
 set(regex_restitution_above_one "Contact law/Restitution = 1.5")
 set(regex_negative_bond "Contact law/Bond number = -1")
+set(regex_unknown_kernel "Kernel.*avx1024|avx1024.*Kernel")
 foreach(name unknown_entry wrong_type negative_diameter negative_friction
-             restitution_above_one negative_bond)
+             restitution_above_one negative_bond unknown_kernel)
   set(regex "${regex_${name}}")
   add_test(NAME dem_bad_${name}
     COMMAND ${SLUMP_PYTHON} ${CMAKE_SOURCE_DIR}/tests/expect_failure.py
