@@ -27,6 +27,7 @@ namespace slump::dem
                                   {"Output/",
                                    "Checkpoint/",
                                    "Solver/Threads",
+                                   "Solver/Kernel",
                                    "Column/Preparation file",
                                    "Column/PNG",
                                    "Column/Plot script",

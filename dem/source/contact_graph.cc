@@ -2,7 +2,10 @@
 
 #include <slump/dem/contact_graph.h>
 
+#include <metis.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,11 +18,13 @@ namespace slump::dem
   // four of its neighbours (E, NW, N, NE) so that every pair is seen once.
   void ContactGraph::find_pairs(const Disks             &disks,
                                 const std::vector<Wall> &walls,
-                                const double             rough)
+                                const double             rough,
+                                const double             alert)
   {
     new_a.clear();
     new_b.clear();
     new_wall.clear();
+    new_close.clear();
     const std::size_t n = disks.size();
     if (n == 0)
       return;
@@ -66,12 +71,15 @@ namespace slump::dem
     auto test = [&](const std::uint32_t p, const std::uint32_t q)
     {
       const double dx = disks.x[q] - disks.x[p], dy = disks.y[q] - disks.y[p];
+      const double d2    = dx * dx + dy * dy;
       const double reach = disks.radius[p] + disks.radius[q] + rough;
-      if (dx * dx + dy * dy <= reach * reach)
+      if (d2 <= reach * reach)
       {
+        const double close = disks.radius[p] + disks.radius[q] + alert;
         new_a.push_back(std::min(p, q));
         new_b.push_back(std::max(p, q));
         new_wall.push_back(0);
+        new_close.push_back(d2 <= close * close);
       }
     };
     for (std::size_t cy = 0; cy < ncy; ++cy)
@@ -100,13 +108,159 @@ namespace slump::dem
     for (std::size_t w = 0; w < walls.size(); ++w)
       if (walls[w].active)
         for (std::size_t k = 0; k < n; ++k)
-          if (wall_gap(walls[w], disks.x[k], disks.y[k], disks.radius[k]).gap
-              <= rough)
+        {
+          const double gap
+            = wall_gap(walls[w], disks.x[k], disks.y[k], disks.radius[k]).gap;
+          if (gap <= rough)
           {
             new_a.push_back(std::uint32_t(k));
             new_b.push_back(std::uint32_t(w));
             new_wall.push_back(1);
+            new_close.push_back(gap <= alert);
           }
+        }
+  }
+
+  void ContactGraph::fine_test(const Disks             &d,
+                               const std::vector<Wall> &walls,
+                               const double             s)
+  {
+    const std::size_t n = d.size(), np = size();
+    // The middle configuration of the disks, once per disk.
+    xm.resize(n);
+    ym.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      xm[k] = d.x[k] + s * d.vx[k];
+      ym[k] = d.y[k] + s * d.vy[k];
+    }
+    for (auto *v : {&gap, &nx, &ny, &un0})
+      v->resize(np);
+    const std::uint32_t *__restrict pa = a.data();
+    const std::uint32_t *__restrict pb = b.data();
+    const double *__restrict x         = xm.data();
+    const double *__restrict y         = ym.data();
+    const double *__restrict vx        = d.vx.data();
+    const double *__restrict vy        = d.vy.data();
+    const double *__restrict r         = d.radius.data();
+    double *__restrict g               = gap.data();
+    double *__restrict ex              = nx.data();
+    double *__restrict ey              = ny.data();
+    double *__restrict u               = un0.data();
+    for (std::size_t p = 0; p < np; ++p)
+    {
+      // Disk pairs (for a wall pair b is a wall index, clamped to a disk
+      // here and overwritten below).
+      const std::uint32_t i = pa[p], j = wall[p] ? i : pb[p];
+      const double        dx = x[j] - x[i], dy = y[j] - y[i];
+      const double        dist = std::sqrt(dx * dx + dy * dy);
+      const double        inv  = 1. / dist;
+      g[p]                     = dist - r[i] - r[j];
+      ex[p]                    = dist > 0. ? dx * inv : 1.;
+      ey[p]                    = dist > 0. ? dy * inv : 0.;
+      u[p] = (vx[j] - vx[i]) * ex[p] + (vy[j] - vy[i]) * ey[p];
+    }
+    for (std::size_t p = 0; p < np; ++p)
+      if (wall[p])
+      {
+        const Wall &w = walls[b[p]];
+        const auto  k = a[p];
+        if (!w.active)
+        {
+          g[p] = std::numeric_limits<double>::infinity();
+          continue;
+        }
+        // The wall at the middle of the step, seen from the disk.
+        const WallGap wg = wall_gap(w, x[k] - s * w.vx, y[k] - s * w.vy, r[k]);
+        g[p]             = wg.gap;
+        ex[p]            = wg.nx;
+        ey[p]            = wg.ny;
+        u[p]             = (vx[k] - w.vx) * wg.nx + (vy[k] - w.vy) * wg.ny;
+      }
+  }
+
+  void ContactGraph::renew_identity()
+  {
+    static std::atomic<std::uint64_t> lists{0};
+    identity = ++lists;
+  }
+
+  void ContactGraph::split(const Disks               &disks,
+                           const Partition            partition,
+                           std::vector<std::uint8_t> &side)
+  {
+    const std::size_t n = disks.size(), np = new_a.size();
+    side.assign(n, 0);
+    if (n < 2)
+      return;
+    if (partition == Partition::metis)
+    {
+      // The graph of the close disk pairs; a disk weighs its close pairs
+      // (walls included), so balanced weights are balanced blocks.
+      std::vector<idx_t> xadj(n + 1, 0), adjncy, vwgt(n, 1), part(n, 0);
+      for (std::size_t p = 0; p < np; ++p)
+        if (new_close[p])
+        {
+          ++vwgt[new_a[p]];
+          if (!new_wall[p])
+          {
+            ++vwgt[new_b[p]];
+            ++xadj[new_a[p] + 1];
+            ++xadj[new_b[p] + 1];
+          }
+        }
+      for (std::size_t k = 0; k < n; ++k)
+        xadj[k + 1] += xadj[k];
+      adjncy.resize(xadj[n]);
+      std::vector<idx_t> fill(xadj.begin(), xadj.end() - 1);
+      for (std::size_t p = 0; p < np; ++p)
+        if (new_close[p] && !new_wall[p])
+        {
+          adjncy[fill[new_a[p]]++] = idx_t(new_b[p]);
+          adjncy[fill[new_b[p]]++] = idx_t(new_a[p]);
+        }
+      idx_t nv = idx_t(n), ncon = 1, nparts = 2, cut = 0;
+      idx_t options[METIS_NOPTIONS];
+      METIS_SetDefaultOptions(options);
+      options[METIS_OPTION_SEED] = 1; // deterministic
+      if (METIS_PartGraphRecursive(&nv,
+                                   &ncon,
+                                   xadj.data(),
+                                   adjncy.data(),
+                                   vwgt.data(),
+                                   nullptr,
+                                   nullptr,
+                                   &nparts,
+                                   nullptr,
+                                   nullptr,
+                                   options,
+                                   &cut,
+                                   part.data())
+          != METIS_OK)
+        throw std::runtime_error("contact graph: METIS could not partition "
+                                 "the disks");
+      for (std::size_t k = 0; k < n; ++k)
+        side[k] = std::uint8_t(part[k]);
+      return;
+    }
+    // The spatial split: across the longer side of the packing, at the
+    // median of the close pairs' midpoints (of the disks' centres if there
+    // is no close pair).
+    const auto [x0, x1] = std::minmax_element(disks.x.begin(), disks.x.end());
+    const auto [y0, y1] = std::minmax_element(disks.y.begin(), disks.y.end());
+    const std::vector<double> &c = *x1 - *x0 >= *y1 - *y0 ? disks.x : disks.y;
+    std::vector<double>        mid;
+    mid.reserve(np);
+    for (std::size_t p = 0; p < np; ++p)
+      if (new_close[p])
+        mid.push_back(new_wall[p] ? c[new_a[p]]
+                                  : 0.5 * (c[new_a[p]] + c[new_b[p]]));
+    if (mid.empty())
+      mid = c;
+    std::nth_element(mid.begin(), mid.begin() + mid.size() / 2, mid.end());
+    const double cut = mid[mid.size() / 2];
+    for (std::size_t k = 0; k < n; ++k)
+      side[k] = c[k] < cut ? 0 : 1;
   }
 
   void ContactGraph::rebuild(const Disks             &disks,
@@ -114,14 +268,18 @@ namespace slump::dem
                              const double             rough,
                              const double             bond,
                              const double             gravity,
-                             const bool               new_pair_cohesive)
+                             const bool               new_pair_cohesive,
+                             const double             alert,
+                             const Partition          partition)
   {
-    find_pairs(disks, walls, rough);
+    renew_identity();
+    find_pairs(disks, walls, rough, alert);
     const std::size_t n = disks.size(), np = new_a.size();
 
-    // Warm start across the rebuild: the old pairs by disk a (CSR), then a
+    // Warm start across the rebuild: the old pairs by disk a (CSR, with
+    // their other body b and wall flag side by side as one key), then a
     // short scan for each new pair.
-    std::vector<std::uint32_t> start(n + 1, 0), old_of(size());
+    std::vector<std::uint32_t> start(n + 1, 0), old_of(size()), old_key(size());
     for (std::size_t p = 0; p < size(); ++p)
       if (a[p] < n)
         ++start[a[p] + 1];
@@ -131,24 +289,26 @@ namespace slump::dem
       std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
       for (std::size_t p = 0; p < size(); ++p)
         if (a[p] < n)
+        {
+          old_key[fill[a[p]]]  = 2 * b[p] + wall[p];
           old_of[fill[a[p]]++] = std::uint32_t(p);
+        }
     }
     std::vector<double>       rn(np, 0.), rt(np, 0.), adh(np, 0.);
     std::vector<std::uint8_t> coh(np, new_pair_cohesive ? 1 : 0);
     for (std::size_t p = 0; p < np; ++p)
     {
-      const std::uint32_t k = new_a[p];
+      const std::uint32_t k   = new_a[p];
+      const std::uint32_t key = 2 * new_b[p] + new_wall[p];
       for (std::uint32_t s = start[k]; s < start[k + 1]; ++s)
-      {
-        const std::uint32_t o = old_of[s];
-        if (b[o] == new_b[p] && wall[o] == new_wall[p])
+        if (old_key[s] == key)
         {
-          rn[p]  = r_n[o];
-          rt[p]  = r_t[o];
-          coh[p] = cohesive[o];
+          const std::uint32_t o = old_of[s];
+          rn[p]                 = r_n[o];
+          rt[p]                 = r_t[o];
+          coh[p]                = cohesive[o];
           break;
         }
-      }
       const double m_other = new_wall[p]
                                ? std::numeric_limits<double>::infinity()
                                : disks.mass[new_b[p]];
@@ -157,16 +317,9 @@ namespace slump::dem
                                : 0.;
     }
 
-    // Blocks: disks left and right of the median abscissa.
-    std::vector<std::uint8_t> side(n, 0);
-    if (n > 1)
-    {
-      std::vector<double> xs(disks.x);
-      std::nth_element(xs.begin(), xs.begin() + n / 2, xs.end());
-      const double cut = xs[n / 2];
-      for (std::size_t k = 0; k < n; ++k)
-        side[k] = disks.x[k] < cut ? 0 : 1;
-    }
+    // Blocks: the two sides of the partition.
+    std::vector<std::uint8_t> side;
+    split(disks, partition, side);
     // Slots: block 0 then block 1, each in the cell order of detection.
     slot_of.resize(n);
     {

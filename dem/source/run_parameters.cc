@@ -128,10 +128,31 @@ namespace slump::dem
                       Double(),
                       "Relaxation of the impulse updates, in (0, 2].");
     prm.declare_entry("Threads",
-                      "1",
+                      std::to_string(s.solver.threads),
                       Integer(1, 2),
                       "1 or 2; with 2, the two halves of the packing are "
-                      "swept at once (same result bit for bit).");
+                      "swept at once in the steps that have not converged "
+                      "at their first check (same result bit for bit).");
+    prm.declare_entry("Kernel",
+                      "auto",
+                      Selection("auto|avx512|avx2|scalar"),
+                      "NSGS kernel: auto (the fastest this build and "
+                      "processor have: AVX-512, then AVX2, then scalar) or "
+                      "one of them (refused if not available here). The "
+                      "kernels give the same result bit for bit; the one "
+                      "used is printed in the log and written to "
+                      "summary.json.");
+    prm.declare_entry("Partition",
+                      "spatial",
+                      Selection("spatial|metis"),
+                      "The split of the disks into the two blocks of the "
+                      "sweep (swept at once on two threads, the contacts "
+                      "across them after): spatial, across the longer side "
+                      "of the packing at the median of the close contacts, "
+                      "or metis, METIS's bisection of the contact graph "
+                      "(the smallest interface, at about 1 ms per rough-"
+                      "list rebuild). The split sets the order of the "
+                      "sweep, so the two give different realisations.");
     prm.declare_entry("Seed",
                       "1",
                       Integer(0),
@@ -273,7 +294,10 @@ namespace slump::dem
     s.solver.check_interval = prm.get_integer("Check interval");
     s.solver.relaxation     = prm.get_double("Relaxation");
     s.solver.threads        = prm.get_integer("Threads");
-    s.seed                  = prm.get_integer("Seed");
+    s.solver.kernel         = kernel_from_name(prm.get("Kernel"));
+    s.solver.partition
+      = prm.get("Partition") == "metis" ? Partition::metis : Partition::spatial;
+    s.seed = prm.get_integer("Seed");
     prm.leave_subsection();
 
     prm.enter_subsection("Detection");

@@ -124,6 +124,7 @@ namespace slump::dem
     vtu.continue_series(vtu_times);
     ProgressReporter progress(prm.end_time, prm.output.progress_interval, &log);
     const slump::SignalGuard signals;
+    log << nsgs_description(sim.parameters().solver) << "\n";
 
     // The VTU times and the clock go into every checkpoint.
     auto checkpoint = [&]()
@@ -218,6 +219,10 @@ namespace slump::dem
           st.steps ? double(st.sweeps) / double(st.steps) : 0.);
     s.set("contact_updates_per_s",
           st.solve_time > 0. ? double(st.updates) / st.solve_time : 0.);
+    s.set("nsgs_kernel",
+          kernel_name(resolve_kernel(sim.parameters().solver.kernel)));
+    s.set("nsgs_threads",
+          static_cast<unsigned long>(sim.parameters().solver.threads));
     s.set("unconverged_steps",
           static_cast<unsigned long>(st.unconverged_steps));
     s.set("detection_time_s", st.detection_time);

@@ -20,8 +20,9 @@ set(regex_negative_diameter "Rain box/Minimum diameter = -0.004")
 set(regex_negative_friction "Contact law/Friction = -0.5")
 set(regex_restitution_above_one "Contact law/Restitution = 1.5")
 set(regex_negative_bond "Contact law/Bond number = -1")
+set(regex_unknown_kernel "Kernel.*avx1024|avx1024.*Kernel")
 foreach(name unknown_entry wrong_type negative_diameter negative_friction
-             restitution_above_one negative_bond)
+             restitution_above_one negative_bond unknown_kernel)
   set(regex "${regex_${name}}")
   add_test(NAME dem_bad_${name}
     COMMAND ${SLUMP_PYTHON} ${CMAKE_SOURCE_DIR}/tests/expect_failure.py
@@ -152,10 +153,10 @@ foreach(name truncated wrong_version flipped)
 endforeach()
 
 # The verification suite once more with the scalar NSGS kernel (the default
-# is the AVX-512 one where the processor has it).
+# is the fastest this processor has), as on a processor without AVX2.
 add_test(NAME dem_verification_scalar_kernel COMMAND test_dem_verification)
 set_tests_properties(dem_verification_scalar_kernel PROPERTIES
-  LABELS verification ENVIRONMENT SLUMP_DEM_SCALAR=1)
+  LABELS verification ENVIRONMENT SLUMP_DEM_KERNEL=scalar)
 
 # Column experiments at small size (issue 5, label validation): a square
 # column H0 = R0 = 10 d prepared by rain reaches the paper's solid fraction
