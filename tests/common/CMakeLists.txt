@@ -11,7 +11,7 @@ add_executable(test_common
 )
 target_link_libraries(test_common slump_common GTest::gtest_main)
 slump_setup_target(test_common)
-gtest_discover_tests(test_common PROPERTIES LABELS unit)
+gtest_discover_tests(test_common DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 
 # slump-theory: the report prints Eq. 3
 # for the paper's mu_s = 0.38 (H_c/l_c = 5.799), and bad input fails with a

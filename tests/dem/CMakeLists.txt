@@ -2,12 +2,12 @@
 add_executable(test_dem_unit test_unit.cc)
 target_link_libraries(test_dem_unit slump_dem GTest::gtest_main)
 slump_setup_target(test_dem_unit)
-gtest_discover_tests(test_dem_unit PROPERTIES LABELS unit)
+gtest_discover_tests(test_dem_unit DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 
 add_executable(test_dem_verification test_verification.cc)
 target_link_libraries(test_dem_verification slump_dem GTest::gtest_main)
 slump_setup_target(test_dem_verification)
-gtest_discover_tests(test_dem_verification PROPERTIES LABELS verification)
+gtest_discover_tests(test_dem_verification DISCOVERY_TIMEOUT 120 PROPERTIES LABELS verification)
 
 # slump-dem on bad input: a non-zero exit (2, bad input) and a message that
 # names what is wrong; no summary.json is written.

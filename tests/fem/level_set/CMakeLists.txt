@@ -3,7 +3,7 @@
 add_executable(test_level_set ${CMAKE_CURRENT_LIST_DIR}/test_level_set.cc)
 target_link_libraries(test_level_set slump_fem GTest::gtest_main)
 slump_setup_target(test_level_set)
-gtest_discover_tests(test_level_set TEST_PREFIX level_set.
+gtest_discover_tests(test_level_set TEST_PREFIX level_set. DISCOVERY_TIMEOUT 120
   PROPERTIES LABELS verification)
 
 add_executable(test_interface_refinement
@@ -11,7 +11,7 @@ add_executable(test_interface_refinement
 target_link_libraries(test_interface_refinement slump_fem
   GTest::gtest_main)
 slump_setup_target(test_interface_refinement)
-gtest_discover_tests(test_interface_refinement TEST_PREFIX level_set.
+gtest_discover_tests(test_interface_refinement TEST_PREFIX level_set. DISCOVERY_TIMEOUT 120
   PROPERTIES LABELS verification)
 
 # The same checks on 2 MPI ranks (p4est partitions the mesh; the figures
