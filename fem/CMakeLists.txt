@@ -8,9 +8,11 @@ add_library(slump_fem
   source/boundary_conditions.cc
   source/equations.cc
   source/geometry.cc
+  source/direct_solver.cc
   source/linear_solver.cc
   source/material_model.cc
   source/navier_stokes_assembly.cc
+  source/navier_stokes_cell_data.cc
   source/navier_stokes_nonlinear.cc
   source/navier_stokes_setup.cc
   source/nonlinear_solver_parameters.cc

@@ -316,7 +316,7 @@ namespace slump::fem
     const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     ConditionalOStream pcout(std::cout, rank == 0);
-    TimerOutput timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times);
+    TimerOutput timer(comm, pcout, TimerOutput::never, TimerOutput::cpu_and_wall_times);
 
     const auto  &P  = parameters;
     const auto  &G  = P.geometry;
@@ -816,7 +816,7 @@ namespace slump::fem
           << " deg, wall " << wall_time << " s, " << total_nonlinear
           << " nonlinear / " << total_linear << " linear iterations, max "
           << max_cells << " cells" << std::endl;
-    timer.print_wall_time_statistics(comm);
+    timer.print_wall_time_statistics(comm); timer.print_summary(); std::cout << "CPU total " << wall.cpu_time() << std::endl;
     return 0;
   }
 

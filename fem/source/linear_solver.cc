@@ -33,6 +33,37 @@ namespace slump::fem
                       Patterns::Selection("Amesos_Mumps|Amesos_Klu|"
                                           "Amesos_Superludist|Amesos_Lapack"),
                       "Amesos package of the direct solver.");
+    prm.declare_entry(
+      "Direct solver ordering",
+      "amd",
+      Patterns::Selection("automatic|amd|amf|scotch|pord|metis|qamd"),
+      "Fill-reducing ordering of the MUMPS analysis (ICNTL(7); other "
+      "packages ignore it; an ordering the MUMPS build lacks is replaced by "
+      "MUMPS). amd measured fastest on the 2-D Taylor-Hood systems here "
+      "(6.5k unknowns: analysis 15 ms against 48 ms for PORD, which "
+      "Debian's MUMPS uses for metis and automatic, the same factorisation "
+      "and solve times).");
+    prm.declare_entry(
+      "Direct solver reuse",
+      "factorisation",
+      Patterns::Selection("none|analysis|factorisation"),
+      "What the direct solver keeps from one solve to the next on the same "
+      "mesh. none: analysis (ordering, symbolic factorisation) and numerical "
+      "factorisation for every solve; analysis: the analysis is done once "
+      "per mesh (the sparsity pattern is fixed), every new matrix is "
+      "refactorised numerically; factorisation: in addition the factors of "
+      "an earlier matrix precondition FGMRES on the new one (solving to the "
+      "nonlinear iteration's forcing tolerance) until FGMRES would need more "
+      "than 'Maximum reuse iterations', when the current matrix is "
+      "refactorised.");
+    prm.declare_entry("Maximum reuse iterations",
+                      "8",
+                      Patterns::Integer(1),
+                      "With 'Direct solver reuse = factorisation': the FGMRES "
+                      "iterations allowed with kept factors before the "
+                      "matrix is refactorised (and refactorised for the "
+                      "next solve already once a solve needed more than half "
+                      "of them).");
     prm.declare_entry("Relative tolerance",
                       "1e-8",
                       Patterns::Double(0., 1.),
@@ -88,7 +119,8 @@ namespace slump::fem
       "mesh change or when the FGMRES iterations per decade of residual "
       "reduction exceed 'Rebuild threshold' times those of the first solve "
       "after the last build (a failed solve with a kept preconditioner is "
-      "retried with a fresh one). The direct solver always refactorises.");
+      "retried with a fresh one). For the direct solver see 'Direct solver "
+      "reuse'.");
     prm.declare_entry("Rebuild threshold",
                       "1.5",
                       Patterns::Double(1.),
@@ -141,8 +173,16 @@ namespace slump::fem
   void LinearSolverParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Linear solver");
-    type           = prm.get("Type") == "direct" ? Type::direct : Type::fgmres;
-    direct_package = prm.get("Direct solver package");
+    type            = prm.get("Type") == "direct" ? Type::direct : Type::fgmres;
+    direct_package  = prm.get("Direct solver package");
+    direct_ordering = prm.get("Direct solver ordering");
+    maximum_reuse_iterations = prm.get_integer("Maximum reuse iterations");
+    {
+      const std::string r = prm.get("Direct solver reuse");
+      direct_reuse        = r == "none"       ? DirectReuse::none
+                            : r == "analysis" ? DirectReuse::analysis
+                                              : DirectReuse::factorisation;
+    }
     relative_tolerance        = prm.get_double("Relative tolerance");
     maximum_iterations        = prm.get_integer("Maximum iterations");
     restart                   = prm.get_integer("Restart");
@@ -223,9 +263,11 @@ namespace slump::fem
   } // namespace
 
   LinearSolver::LinearSolver(const LinearSolverParameters &parameters,
-                             MPI_Comm                      comm)
+                             MPI_Comm                      comm,
+                             TimerOutput                  *timer)
       : prm(parameters)
       , comm(comm)
+      , timer(timer)
   {
   }
 
@@ -237,7 +279,9 @@ namespace slump::fem
 
   void LinearSolver::clear()
   {
-    direct.reset();
+    if (direct)
+      direct->clear();
+    direct_stale = false;
     velocity_amg.reset();
     mass_jacobi.reset();
     laplace_amg.reset();
@@ -299,6 +343,72 @@ namespace slump::fem
     reference_rate = last_rate = 0.;
   }
 
+  LinearSolver::Result LinearSolver::solve_direct(const MatrixType &system,
+                                                  VectorType       &x,
+                                                  const VectorType &b,
+                                                  const Request    &request)
+  {
+    using Reuse = LinearSolverParameters::DirectReuse;
+    Result result;
+    Timer  clock;
+    if (!direct)
+      direct = std::make_unique<DirectSolver>(prm.direct_package,
+                                              prm.direct_ordering,
+                                              timer);
+    const auto &A = system.block(0, 0);
+
+    // Kept factors of an earlier matrix: FGMRES on the current one,
+    // preconditioned by them, to the requested tolerance.
+    if (prm.direct_reuse == Reuse::factorisation && direct->has_factors()
+        && !direct_stale)
+    {
+      const double rel = request.relative_tolerance >= 0.
+                           ? request.relative_tolerance
+                           : prm.relative_tolerance;
+      result.tolerance
+        = std::max(rel * b.block(0).l2_norm(), request.absolute_tolerance);
+      SolverControl control(prm.maximum_reuse_iterations,
+                            result.tolerance,
+                            false,
+                            false);
+      SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
+        control,
+        SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(
+          prm.maximum_reuse_iterations + 1));
+      x = 0.;
+      try
+      {
+        fgmres.solve(A, x.block(0), b.block(0), *direct);
+        result.iterations     = control.last_step();
+        result.final_residual = control.last_value();
+        result.solve_time     = clock.wall_time();
+        direct_stale = 2 * control.last_step() > prm.maximum_reuse_iterations;
+        return result;
+      }
+      catch (const SolverControl::NoConvergence &e)
+      {
+        result.iterations = e.last_step; // refactorise below
+      }
+      catch (const slump::RunFailure &)
+      {
+        // refactorise below
+      }
+    }
+
+    clock.restart();
+    if (prm.direct_reuse == Reuse::none)
+      direct->clear();
+    direct->factorise(A);
+    direct_stale      = false;
+    result.rebuilt    = true;
+    result.setup_time = clock.wall_time();
+    clock.restart();
+    direct->solve(x.block(0), b.block(0));
+    result.solve_time += clock.wall_time();
+    result.iterations += 1;
+    return result;
+  }
+
   LinearSolver::Result LinearSolver::solve(const MatrixType &system,
                                            const MatrixType *pressure_mass,
                                            const MatrixType *pressure_laplace,
@@ -309,39 +419,7 @@ namespace slump::fem
     Result result;
     Timer  timer;
     if (prm.type == LinearSolverParameters::Type::direct)
-    {
-      direct_control = std::make_unique<SolverControl>(1, 0.);
-      direct         = std::make_unique<TrilinosWrappers::SolverDirect>(
-        *direct_control,
-        TrilinosWrappers::SolverDirect::AdditionalData(false,
-                                                       prm.direct_package));
-      try
-      {
-        direct->initialize(system.block(0, 0));
-      }
-      catch (const std::exception &e)
-      {
-        throw slump::RunFailure("linear solver: the factorisation with "
-                                + prm.direct_package
-                                + " failed: " + slump::describe_exception(e));
-      }
-      result.rebuilt    = true;
-      result.setup_time = timer.wall_time();
-      timer.restart();
-      try
-      {
-        direct->solve(x.block(0), b.block(0));
-      }
-      catch (const std::exception &e)
-      {
-        throw slump::RunFailure("linear solver: the direct solve with "
-                                + prm.direct_package
-                                + " failed: " + slump::describe_exception(e));
-      }
-      result.solve_time = timer.wall_time();
-      result.iterations = 1;
-      return result;
-    }
+      return solve_direct(system, x, b, request);
 
     Assert(pressure_mass, ExcInternalError());
     using R = LinearSolverParameters::Rebuild;

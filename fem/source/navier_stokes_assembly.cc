@@ -17,6 +17,19 @@
 // strain-rate term, restricted to the direction D(u), changes the tangent
 // viscosity to eta + alpha gamma_dot eta'_gd; alpha <= 1 keeps it >= (1 -
 // safety) eta (ASPECT's SPD stabilisation).
+//
+// assemble_residual() evaluates the state and the material once per
+// quadrature point and keeps them (QuadratureState); assemble_matrix()
+// builds the linearisation at that state. Every shape function of the
+// Taylor-Hood FESystem is primitive (one component c with a scalar function
+// N), so both work with the scalar Q2 / Q1 functions of TaylorHoodReference,
+// whose gradients on an affine cell are J^-T times the tabulated reference
+// ones (no FEValues); with phi_i = N_a e_c and phi_j = N_b e_d,
+//   2 eta D(phi_j):D(phi_i) = eta (delta_cd grad N_a . grad N_b
+//                                  + d_d N_a d_c N_b).
+// The local contributions reach the global matrix and vectors through the
+// positions of CellAssemblyData (constraints resolved beforehand) or, for
+// the remaining cells, through AffineConstraints.
 
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/full_matrix.h>
@@ -30,244 +43,357 @@ namespace slump::fem
 {
   using namespace dealii;
 
-  template <int dim>
-  double NavierStokesSolver<dim>::assemble(const VectorType         &U,
-                                           const TimeDiscretisation &td,
-                                           const Linearisation linearisation)
+  namespace
   {
-    TimerOutput::Scope t(timer, "assembly");
-    const bool         matrix = linearisation != Linearisation::residual_only;
-    const bool         newton = linearisation == Linearisation::newton;
-    const bool   schur    = matrix && linear_solver.needs_pressure_matrices();
-    const bool   laplace  = schur && !td.steady;
-    const bool   unsteady = !td.steady;
-    const double laplace_open_penalty
-      = linear_solver.parameters().laplace_open_penalty;
+    // Gradients (component d, function a) of the scalar shape functions,
+    // JxW and the points of one cell: from the affine map or, on other
+    // cells, from FEValues.
+    template <int dim> struct CellGeometry
+    {
+      using R = TaylorHoodReference<dim>;
+      std::array<std::array<std::array<double, R::n_u>, dim>, R::n_q> gu;
+      std::array<std::array<std::array<double, R::n_p>, dim>, R::n_q> gp;
+      std::array<double, R::n_q>                                      JxW;
+      std::vector<Point<dim>>                                         x;
 
-    if (matrix)
-      system_matrix = 0.;
-    if (schur)
-      pressure_mass = 0.;
-    if (laplace)
-      pressure_laplace = 0.;
+      CellGeometry()
+          : x(R::n_q)
+      {
+      }
+
+      template <std::size_t n>
+      static void transform(const typename CellAssemblyData<dim>::Cell   &c,
+                            const std::array<std::array<double, n>, dim> &ref,
+                            std::array<std::array<double, n>, dim>       &g)
+      {
+        // grad N = J^-T grad_ref N: g_e = sum_d Jinv[d][e] ref_d.
+        if (c.diagonal)
+          for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double s = c.inverse_jacobian[d][d];
+            for (unsigned int a = 0; a < n; ++a)
+              g[d][a] = s * ref[d][a];
+          }
+        else
+          for (unsigned int e = 0; e < dim; ++e)
+            for (unsigned int a = 0; a < n; ++a)
+            {
+              double v = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                v += c.inverse_jacobian[d][e] * ref[d][a];
+              g[e][a] = v;
+            }
+      }
+
+      void reinit(const typename CellAssemblyData<dim>::Cell &c,
+                  const R                                    &ref,
+                  FEValues<dim>                              &fe_values)
+      {
+        if (c.affine)
+        {
+          for (unsigned int q = 0; q < R::n_q; ++q)
+          {
+            JxW[q] = c.det * ref.weight[q];
+            x[q]   = c.x0 + c.jacobian * ref.point[q];
+            transform(c, ref.dNu[q], gu[q]);
+            transform(c, ref.dNp[q], gp[q]);
+          }
+          return;
+        }
+        fe_values.reinit(c.cell);
+        for (unsigned int q = 0; q < R::n_q; ++q)
+        {
+          JxW[q] = fe_values.JxW(q);
+          x[q]   = fe_values.quadrature_point(q);
+          for (unsigned int a = 0; a < R::n_u; ++a)
+          {
+            const auto g = fe_values.shape_grad(ref.velocity_dof[0][a], q);
+            for (unsigned int d = 0; d < dim; ++d)
+              gu[q][d][a] = g[d];
+          }
+          for (unsigned int a = 0; a < R::n_p; ++a)
+          {
+            const auto g = fe_values.shape_grad(ref.pressure_dof[a], q);
+            for (unsigned int d = 0; d < dim; ++d)
+              gp[q][d][a] = g[d];
+          }
+        }
+      }
+    };
+
+    template <int dim> using CellData = typename CellAssemblyData<dim>::Cell;
+
+    // A cell's DoF values of a ghosted vector, by component and function.
+    template <int dim>
+    void gather(
+      const CellData<dim>               &c,
+      const TaylorHoodReference<dim>    &ref,
+      const std::vector<const double *> &blocks,
+      std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim> &u,
+      std::array<double, TaylorHoodReference<dim>::n_p>                  &p)
+    {
+      for (unsigned int d = 0; d < dim; ++d)
+        for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_u; ++a)
+        {
+          const unsigned int k = ref.velocity_dof[d][a];
+          u[d][a]              = blocks[c.block[k]][c.ghosted_index[k]];
+        }
+      for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_p; ++a)
+      {
+        const unsigned int k = ref.pressure_dof[a];
+        p[a]                 = blocks[c.block[k]][c.ghosted_index[k]];
+      }
+    }
+
+    std::vector<const double *> read_values(const VectorType &v)
+    {
+      std::vector<const double *> p(v.n_blocks());
+      for (unsigned int b = 0; b < v.n_blocks(); ++b)
+        p[b] = v.block(b).trilinos_vector()[0];
+      return p;
+    }
+
+    std::vector<double *> write_values(VectorType &v)
+    {
+      std::vector<double *> p(v.n_blocks());
+      for (unsigned int b = 0; b < v.n_blocks(); ++b)
+        p[b] = v.block(b).trilinos_vector()[0];
+      return p;
+    }
+
+    // Add a local vector of cell c to the owned vector with the values
+    // `values` (direct and condensed cells).
+    template <int dim>
+    void add_vector(const CellAssemblyData<dim> &data,
+                    const CellData<dim>         &c,
+                    const Vector<double>        &local,
+                    std::vector<double *>       &values)
+    {
+      if (c.scatter == CellAssemblyData<dim>::Scatter::direct)
+        for (unsigned int k = 0; k < local.size(); ++k)
+          values[c.block[k]][c.owned_index[k]] += local(k);
+      else
+      {
+        const auto *e = data.vector_entries(c);
+        for (unsigned int n = 0; n < c.n_vector; ++n, ++e)
+          values[e->block][e->position] += e->weight * local(e->local);
+      }
+    }
+
+    // Add a local matrix of cell c to the CSR values (direct and condensed
+    // cells); constrained rows get the diagonal AffineConstraints gives
+    // them (|A_ii|, or the mean |A_kk| of the cell when A_ii = 0).
+    template <int dim>
+    void add_matrix(const CellAssemblyData<dim> &data,
+                    const CellData<dim>         &c,
+                    const FullMatrix<double>    &local,
+                    std::vector<double *>       &csr,
+                    const unsigned int           n_blocks)
+    {
+      constexpr unsigned int ndc = TaylorHoodReference<dim>::n_dc;
+      const double          *l   = &local(0, 0);
+      if (c.scatter == CellAssemblyData<dim>::Scatter::direct)
+      {
+        const unsigned int *pos = data.matrix_positions(c);
+        for (unsigned int i = 0; i < ndc; ++i)
+        {
+          const unsigned int bi = c.block[i] * n_blocks;
+          for (unsigned int j = 0; j < ndc; ++j)
+            if (pos[i * ndc + j] != CellAssemblyData<dim>::no_position)
+              csr[bi + c.block[j]][pos[i * ndc + j]] += l[i * ndc + j];
+        }
+        return;
+      }
+      const auto *e = data.matrix_entries(c);
+      for (unsigned int n = 0; n < c.n_matrix; ++n, ++e)
+        csr[e->block][e->position] += e->weight * l[e->local];
+      double mean = 0.;
+      for (unsigned int i = 0; i < ndc; ++i)
+        mean += std::abs(local(i, i));
+      mean /= ndc;
+      if (mean == 0.)
+      {
+        mean = local.l1_norm() / ndc;
+        if (mean == 0.)
+          mean = 1.;
+      }
+      const auto *d = data.diagonal_entries(c);
+      for (unsigned int n = 0; n < c.n_diagonal; ++n, ++d)
+      {
+        const double a = std::abs(local(d->local, d->local));
+        csr[d->block][d->position] += a != 0. ? a : mean;
+      }
+    }
+  } // namespace
+
+  template <int dim>
+  double
+  NavierStokesSolver<dim>::assemble_residual(const VectorType         &U,
+                                             const TimeDiscretisation &td)
+  {
+    TimerOutput::Scope t(timer, "assembly: residual");
+    using R                         = TaylorHoodReference<dim>;
+    using Scatter                   = typename CellAssemblyData<dim>::Scatter;
+    constexpr unsigned int nq       = R::n_q;
+    constexpr unsigned int nu       = R::n_u;
+    constexpr unsigned int np       = R::n_p;
+    constexpr unsigned int ndc      = R::n_dc;
+    const R               &ref      = reference;
+    const bool             unsteady = !td.steady;
+
     system_rhs  = 0.;
     load_vector = 0.;
-
-    const FEValuesExtractors::Vector velocities(0);
-    const FEValuesExtractors::Scalar pressure(dim);
-    FEValues<dim>                    fe_values(mapping,
+    FEValues<dim>       fe_values(mapping,
                             fe,
                             quadrature,
-                            update_values | update_gradients
-                              | update_quadrature_points | update_JxW_values);
-    FEFaceValues<dim>                fe_face_values(mapping,
+                            update_gradients | update_quadrature_points
+                              | update_JxW_values);
+    FEFaceValues<dim>   fe_face_values(mapping,
                                      fe,
                                      face_quadrature,
                                      update_values | update_normal_vectors
                                        | update_quadrature_points
                                        | update_JxW_values);
-
-    const unsigned int dpc = fe.n_dofs_per_cell();
-    const unsigned int nq  = quadrature.size();
-    FullMatrix<double> local_matrix(dpc, dpc), local_mass(dpc, dpc),
-      local_laplace(dpc, dpc);
-    Vector<double>                       local_rhs(dpc), local_load(dpc);
-    std::vector<types::global_dof_index> dof_indices(dpc);
-
-    std::vector<Tensor<1, dim>> u(nq), u_old(nq), u_old_old(nq);
-    std::vector<Tensor<2, dim>> grad_u(nq);
-    MaterialInputs<dim>         in(nq);
-    MaterialOutputs             out(nq);
+    CellGeometry<dim>   geometry;
+    MaterialInputs<dim> in(nq);
+    MaterialOutputs     out(nq);
     in.time = td.time;
     std::vector<Vector<double>> body(nq, Vector<double>(dim));
     if (equations.body_force)
       equations.body_force->set_time(td.time);
 
-    // Every shape function of the Taylor-Hood FESystem is primitive: it
-    // has one nonzero component c_k with scalar value N_k. The bilinear
-    // forms are written with these scalars, e.g.
-    //   2 eta D(phi_j):D(phi_i) = eta (delta_{c_i c_j} grad N_i . grad N_j
-    //                                  + d_{c_j} N_i d_{c_i} N_j),
-    // which avoids forming tensors per shape-function pair.
-    std::vector<unsigned int> component(dpc);
-    for (unsigned int k = 0; k < dpc; ++k)
-      component[k] = fe.system_to_component_index(k).first;
-    std::vector<double>         N(dpc), D_gradN(dpc), u_gradN(dpc);
-    std::vector<Tensor<1, dim>> gradN(dpc);
+    const auto U_values    = read_values(U);
+    const auto old_values  = read_values(old);
+    const auto oo_values   = read_values(old_old);
+    auto       rhs_values  = write_values(system_rhs);
+    auto       load_values = write_values(load_vector);
 
-    for (const auto &cell : dof_handler.active_cell_iterators())
+    std::array<std::array<double, nu>, dim> ul, uo, uoo, ru, lu;
+    std::array<double, np>                  pl, po, poo, rp;
+    Vector<double>                          local_rhs(ndc), local_load(ndc);
+    std::vector<types::global_dof_index>    dof_indices(ndc);
+
+    const auto &cells = cell_data.cells();
+    state.cells.resize(cells.size());
+    for (unsigned int ci = 0; ci < cells.size(); ++ci)
     {
-      if (!cell->is_locally_owned())
-        continue;
-      fe_values.reinit(cell);
-      local_rhs  = 0.;
-      local_load = 0.;
-      if (matrix)
-        local_matrix = 0.;
-      if (schur)
-        local_mass = 0.;
-      if (laplace)
-        local_laplace = 0.;
-
-      fe_values[velocities].get_function_values(U, u);
-      fe_values[velocities].get_function_gradients(U, grad_u);
-      fe_values[pressure].get_function_values(U, in.pressure);
+      const auto &c = cells[ci];
+      geometry.reinit(c, ref, fe_values);
+      gather<dim>(c, ref, U_values, ul, pl);
       if (unsteady)
       {
-        fe_values[velocities].get_function_values(old, u_old);
-        fe_values[velocities].get_function_values(old_old, u_old_old);
+        gather<dim>(c, ref, old_values, uo, po);
+        gather<dim>(c, ref, oo_values, uoo, poo);
       }
+
+      // The state at the quadrature points.
+      std::array<Tensor<1, dim>, nq> dudt;
+      auto                          &st = state.cells[ci];
       for (unsigned int q = 0; q < nq; ++q)
       {
-        in.position[q]    = fe_values.quadrature_point(q);
-        in.strain_rate[q] = symmetrize(grad_u[q]);
+        Tensor<2, dim> grad_u;
+        Tensor<1, dim> v, v_old, v_oo;
+        const auto    &N = ref.Nu[q];
+        const auto    &g = geometry.gu[q];
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            v[c] += N[a] * ul[c][a];
+            for (unsigned int d = 0; d < dim; ++d)
+              grad_u[c][d] += ul[c][a] * g[d][a];
+            if (unsteady)
+            {
+              v_old[c] += N[a] * uo[c][a];
+              v_oo[c] += N[a] * uoo[c][a];
+            }
+          }
+        double p = 0.;
+        for (unsigned int a = 0; a < np; ++a)
+          p += ref.Np[q][a] * pl[a];
+        if (unsteady)
+          dudt[q] = td.a0 * v + td.a1 * v_old + td.a2 * v_oo;
+        in.position[q]    = geometry.x[q];
+        in.pressure[q]    = p;
+        in.strain_rate[q] = symmetrize(grad_u);
+        st[q].u           = v;
+        st[q].grad_u      = grad_u;
+        st[q].JxW         = geometry.JxW[q];
       }
       if (phase_evaluator)
-        phase_evaluator(cell, quadrature, in.phase);
+        phase_evaluator(c.cell, quadrature, in.phase);
       material.evaluate(in, out);
       if (equations.body_force)
         equations.body_force->vector_value_list(in.position, body);
 
+      for (auto &r : ru)
+        r.fill(0.);
+      for (auto &r : lu)
+        r.fill(0.);
+      rp.fill(0.);
       for (unsigned int q = 0; q < nq; ++q)
       {
-        const double                   rho = out.density[q];
-        const double                   eta = out.viscosity[q];
-        const SymmetricTensor<2, dim> &D   = in.strain_rate[q];
-        const double                   JxW = fe_values.JxW(q);
-
+        auto        &s       = st[q];
+        const double rho     = out.density[q];
+        const double eta     = out.viscosity[q];
+        s.rho                = rho;
+        s.eta                = eta;
+        s.eta_strain_rate    = out.viscosity_derivative_strain_rate[q];
+        s.eta_pressure       = out.viscosity_derivative_pressure[q];
+        const double   JxW   = geometry.JxW[q];
         Tensor<1, dim> force = rho * equations.gravity;
         if (equations.body_force)
           for (unsigned int d = 0; d < dim; ++d)
             force[d] += body[q][d];
         Tensor<1, dim> inertia;
         if (unsteady)
-          inertia
-            = rho * (td.a0 * u[q] + td.a1 * u_old[q] + td.a2 * u_old_old[q]);
+          inertia = rho * dudt[q];
         if (equations.convection)
-          inertia += rho * (grad_u[q] * u[q]);
-        const double                  div_u  = trace(grad_u[q]);
-        const SymmetricTensor<2, dim> stress = 2. * eta * D;
-
-        // Newton coefficients of the viscous term.
-        double c_strain = 0., c_pressure = 0.;
-        if (newton)
+          inertia += rho * (s.grad_u * s.u);
+        const auto  &D = in.strain_rate[q];
+        const double p = in.pressure[q];
+        const auto  &N = ref.Nu[q];
+        const auto  &g = geometry.gu[q];
+        for (unsigned int c = 0; c < dim; ++c)
         {
-          const double gd = std::sqrt(2. * (D * D));
-          const double de = out.viscosity_derivative_strain_rate[q];
-          if (gd > 0. && de != 0.)
+          // R_u(N_a e_c) = ((f - rho du/dt - rho u.grad u)_c N_a
+          //                 + p d_c N_a - 2 eta (D grad N_a)_c) JxW.
+          const double            fN = (force[c] - inertia[c]) * JxW;
+          const double            lN = force[c] * JxW;
+          std::array<double, dim> sg;
+          for (unsigned int d = 0; d < dim; ++d)
+            sg[d] = (c == d ? p : 0.) * JxW - 2. * eta * D[c][d] * JxW;
+          for (unsigned int a = 0; a < nu; ++a)
           {
-            double alpha = 1.;
-            if (de < 0. && eta + gd * de < (1. - spd_safety) * eta)
-              alpha = spd_safety * eta / (-gd * de);
-            c_strain = 4. * alpha * de / gd;
-          }
-          c_pressure = 2. * out.viscosity_derivative_pressure[q];
-        }
-
-        for (unsigned int k = 0; k < dpc; ++k)
-        {
-          N[k]     = fe_values.shape_value(k, q);
-          gradN[k] = fe_values.shape_grad(k, q);
-          if (component[k] < dim)
-          {
-            // D(u) : D(phi_k) = (D grad N_k)_{c_k}; u . grad N_k.
-            double s = 0.;
+            double r = fN * N[a];
             for (unsigned int d = 0; d < dim; ++d)
-              s += D[component[k]][d] * gradN[k][d];
-            D_gradN[k] = s;
-            u_gradN[k] = u[q] * gradN[k];
+              r += sg[d] * g[d][a];
+            ru[c][a] += r;
+            lu[c][a] += lN * N[a];
           }
         }
-
-        const double rho_a0 = unsteady ? rho * td.a0 : 0.;
-        for (unsigned int i = 0; i < dpc; ++i)
+        const double div_u = trace(s.grad_u) * JxW;
+        for (unsigned int a = 0; a < np; ++a)
+          rp[a] += ref.Np[q][a] * div_u;
+      }
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int a = 0; a < nu; ++a)
         {
-          const unsigned int ci = component[i];
-          if (ci < dim)
-          {
-            double r = (force[ci] - inertia[ci]) * N[i]
-                       + in.pressure[q] * gradN[i][ci];
-            for (unsigned int d = 0; d < dim; ++d)
-              r -= stress[ci][d] * gradN[i][d];
-            local_rhs(i) += r * JxW;
-            local_load(i) += force[ci] * N[i] * JxW;
-          }
-          else
-            local_rhs(i) += N[i] * div_u * JxW;
-          if (!matrix)
-            continue;
-
-          for (unsigned int j = 0; j < dpc; ++j)
-          {
-            const unsigned int cj = component[j];
-            double             a  = 0.;
-            if (ci < dim && cj < dim)
-            {
-              a = eta * gradN[i][cj] * gradN[j][ci];
-              if (ci == cj)
-              {
-                a += eta * (gradN[i] * gradN[j]) + rho_a0 * N[i] * N[j];
-                if (equations.convection)
-                  a += rho * u_gradN[j] * N[i];
-              }
-              if (newton)
-              {
-                if (equations.convection)
-                  a += rho * grad_u[q][ci][cj] * N[j] * N[i];
-                a += c_strain * D_gradN[j] * D_gradN[i];
-              }
-            }
-            else if (ci < dim) // velocity test, pressure trial
-            {
-              a = -N[j] * gradN[i][ci];
-              if (newton)
-                a += c_pressure * N[j] * D_gradN[i];
-            }
-            else if (cj < dim) // pressure test, velocity trial
-              a = -N[i] * gradN[j][cj];
-            else // pressure-pressure: the Schur-complement matrices only
-            {
-              if (schur)
-                local_mass(i, j) += N[i] * N[j] / eta * JxW;
-              if (laplace)
-                local_laplace(i, j)
-                  += (gradN[i] * gradN[j]) / rho * JxW; // x 1/a0: solve()
-              continue;
-            }
-            local_matrix(i, j) += a * JxW;
-          }
+          local_rhs(ref.velocity_dof[c][a])  = ru[c][a];
+          local_load(ref.velocity_dof[c][a]) = lu[c][a];
         }
+      for (unsigned int a = 0; a < np; ++a)
+      {
+        local_rhs(ref.pressure_dof[a])  = rp[a];
+        local_load(ref.pressure_dof[a]) = 0.;
       }
 
       // Open boundaries: the prescribed normal stress -p_0 n.
-      if (boundary.has_open_boundary() && cell->at_boundary())
-        for (const unsigned int f : cell->face_indices())
-          if (cell->face(f)->at_boundary()
-              && boundary.is_open(cell->face(f)->boundary_id()))
+      if (boundary.has_open_boundary() && c.cell->at_boundary())
+        for (const unsigned int f : c.cell->face_indices())
+          if (c.cell->face(f)->at_boundary()
+              && boundary.is_open(c.cell->face(f)->boundary_id()))
           {
-            fe_face_values.reinit(cell, f);
-            if (laplace && laplace_open_penalty > 0.)
-            {
-              // The pressure is fixed by the traction there: a weak
-              // Dirichlet condition (penalty c/h, 1/rho of the cell) makes
-              // the preconditioner's Laplacian the Cahouet-Chabard one
-              // (and non-singular).
-              double inv_rho = 0., volume = 0.;
-              for (unsigned int q = 0; q < nq; ++q)
-                inv_rho += fe_values.JxW(q) / out.density[q],
-                  volume += fe_values.JxW(q);
-              const double c = laplace_open_penalty * inv_rho / volume
-                               / cell->minimum_vertex_distance();
-              for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                for (unsigned int i = 0; i < dpc; ++i)
-                  if (component[i] == dim)
-                    for (unsigned int j = 0; j < dpc; ++j)
-                      if (component[j] == dim)
-                        local_laplace(i, j)
-                          += c * fe_face_values.shape_value(i, q)
-                             * fe_face_values.shape_value(j, q)
-                             * fe_face_values.JxW(q);
-            }
+            fe_face_values.reinit(c.cell, f);
             for (unsigned int q = 0; q < face_quadrature.size(); ++q)
             {
               const double p0
@@ -277,28 +403,309 @@ namespace slump::fem
                 continue;
               const Tensor<1, dim> traction
                 = -p0 * fe_face_values.normal_vector(q);
-              for (unsigned int i = 0; i < dpc; ++i)
-              {
-                const double t = traction
-                                 * fe_face_values[velocities].value(i, q)
-                                 * fe_face_values.JxW(q);
-                local_rhs(i) += t;
-                local_load(i) += t;
-              }
+              for (unsigned int i = 0; i < ndc; ++i)
+                if (ref.component[i] < dim)
+                {
+                  const double t = traction[ref.component[i]]
+                                   * fe_face_values.shape_value(i, q)
+                                   * fe_face_values.JxW(q);
+                  local_rhs(i) += t;
+                  local_load(i) += t;
+                }
             }
           }
 
-      cell->get_dof_indices(dof_indices);
-      zero_constraints.distribute_local_to_global(local_load,
-                                                  dof_indices,
-                                                  load_vector);
-      if (matrix)
-        zero_constraints.distribute_local_to_global(
-          local_matrix, local_rhs, dof_indices, system_matrix, system_rhs);
+      if (c.scatter != Scatter::generic)
+      {
+        add_vector(cell_data, c, local_rhs, rhs_values);
+        add_vector(cell_data, c, local_load, load_values);
+      }
       else
+      {
+        for (unsigned int k = 0; k < ndc; ++k)
+          dof_indices[k] = c.dofs[k];
         zero_constraints.distribute_local_to_global(local_rhs,
                                                     dof_indices,
                                                     system_rhs);
+        zero_constraints.distribute_local_to_global(local_load,
+                                                    dof_indices,
+                                                    load_vector);
+      }
+    }
+    state.valid = true;
+
+    system_rhs.compress(VectorOperation::add);
+    load_vector.compress(VectorOperation::add);
+    load_norm = load_vector.l2_norm();
+    return system_rhs.l2_norm();
+  }
+
+  namespace
+  {
+    // The velocity-velocity blocks A[c][d] (n_u x n_u each, row a = test
+    // function N_a e_c, column b = trial N_b e_d) of one quadrature point,
+    // added to A:
+    //   w eta (delta_cd g.g + g_d[a] g_c[b])
+    //   + delta_cd w rho N_a (a0 N_b + u.g[b])                (mass, Oseen)
+    //   [+ w c_strain DG_c[a] DG_d[b] + w rho (grad u)_cd N_a N_b] (Newton)
+    // with g[d][a] = d_d N_a and DG_c[a] = (D(u) grad N_a)_c.
+    template <int dim, bool newton>
+    void add_velocity_blocks(
+      const std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>
+                                                              &g,
+      const std::array<double, TaylorHoodReference<dim>::n_u> &N,
+      const std::array<double, TaylorHoodReference<dim>::n_u> &m,
+      const std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>
+                           &DG,
+      const double          we,
+      const double          wc,
+      const Tensor<2, dim> &wr_grad_u,
+      double               *A)
+    {
+      constexpr unsigned int nu = TaylorHoodReference<dim>::n_u;
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          double *Acd = A + (c * dim + d) * nu * nu;
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            double *row = Acd + a * nu;
+            // Coefficients of g[e][b], m[b], DG[d][b] and N[b] in row a.
+            std::array<double, dim> pg;
+            for (unsigned int e = 0; e < dim; ++e)
+              pg[e]
+                = (c == d ? we * g[e][a] : 0.) + (e == c ? we * g[d][a] : 0.);
+            const double pm = c == d ? N[a] : 0.;
+            const double pd = newton ? wc * DG[c][a] : 0.;
+            const double pn = newton ? wr_grad_u[c][d] * N[a] : 0.;
+            for (unsigned int b = 0; b < nu; ++b)
+            {
+              double v = pm * m[b];
+              for (unsigned int e = 0; e < dim; ++e)
+                v += pg[e] * g[e][b];
+              if (newton)
+                v += pd * DG[d][b] + pn * N[b];
+              row[b] += v;
+            }
+          }
+        }
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  NavierStokesSolver<dim>::assemble_matrix(const TimeDiscretisation &td,
+                                           const Linearisation linearisation)
+  {
+    TimerOutput::Scope t(timer, "assembly: matrix");
+    AssertThrow(state.valid, ExcInternalError());
+    using R                        = TaylorHoodReference<dim>;
+    using Scatter                  = typename CellAssemblyData<dim>::Scatter;
+    constexpr unsigned int nq      = R::n_q;
+    constexpr unsigned int nu      = R::n_u;
+    constexpr unsigned int np      = R::n_p;
+    constexpr unsigned int ndc     = R::n_dc;
+    const R               &ref     = reference;
+    const bool             newton  = linearisation == Linearisation::newton;
+    const bool             schur   = linear_solver.needs_pressure_matrices();
+    const bool             laplace = schur && !td.steady;
+    const bool             convect = equations.convection;
+    const double           a0      = td.steady ? 0. : td.a0;
+    const double           laplace_open_penalty
+      = linear_solver.parameters().laplace_open_penalty;
+
+    system_matrix = 0.;
+    if (schur)
+      pressure_mass = 0.;
+    if (laplace)
+      pressure_laplace = 0.;
+
+    FEValues<dim>     fe_values(mapping,
+                            fe,
+                            quadrature,
+                            update_gradients | update_quadrature_points
+                              | update_JxW_values);
+    FEFaceValues<dim> fe_face_values(mapping,
+                                     fe,
+                                     face_quadrature,
+                                     update_values | update_JxW_values);
+    CellGeometry<dim> geometry;
+
+    // CSR values of every block of the system matrix.
+    const unsigned int    nb = system_matrix.n_block_rows();
+    std::vector<double *> csr(nb * nb, nullptr);
+    bool                  have_csr = true;
+    for (unsigned int bi = 0; bi < nb; ++bi)
+      for (unsigned int bj = 0; bj < nb; ++bj)
+        have_csr = CellAssemblyData<dim>::csr_values(system_matrix,
+                                                     bi,
+                                                     bj,
+                                                     csr[bi * nb + bj])
+                   && have_csr;
+
+    // Local blocks: A[c][d] (velocity-velocity, nu x nu), BT[c] (velocity
+    // test, pressure trial, nu x np), B[c] (pressure test, velocity trial).
+    std::vector<double> A(dim * dim * nu * nu);
+    std::array<std::array<std::array<double, np>, nu>, dim> BT;
+    std::array<std::array<std::array<double, nu>, np>, dim> B;
+    FullMatrix<double> local_matrix(ndc, ndc), local_mass(ndc, ndc),
+      local_laplace(ndc, ndc);
+    std::vector<types::global_dof_index>    dof_indices(ndc);
+    std::array<double, nu>                  m;
+    std::array<std::array<double, nu>, dim> DG;
+
+    const auto &cells = cell_data.cells();
+    for (unsigned int ci = 0; ci < cells.size(); ++ci)
+    {
+      const auto &c  = cells[ci];
+      const auto &st = state.cells[ci];
+      geometry.reinit(c, ref, fe_values);
+      std::fill(A.begin(), A.end(), 0.);
+      for (auto &x : BT)
+        for (auto &y : x)
+          y.fill(0.);
+      for (auto &x : B)
+        for (auto &y : x)
+          y.fill(0.);
+      if (schur)
+        local_mass = 0.;
+      if (laplace)
+        local_laplace = 0.;
+
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        const auto                   &s  = st[q];
+        const double                  w  = s.JxW;
+        const double                  wr = w * s.rho;
+        const auto                   &g  = geometry.gu[q];
+        const auto                   &N  = ref.Nu[q];
+        const auto                   &Np = ref.Np[q];
+        const SymmetricTensor<2, dim> D  = symmetrize(s.grad_u);
+
+        // Newton coefficients of the viscous term.
+        double c_strain = 0., c_pressure = 0.;
+        if (newton)
+        {
+          const double gd = std::sqrt(2. * (D * D));
+          const double de = s.eta_strain_rate;
+          if (gd > 0. && de != 0.)
+          {
+            double alpha = 1.;
+            if (de < 0. && s.eta + gd * de < (1. - spd_safety) * s.eta)
+              alpha = spd_safety * s.eta / (-gd * de);
+            c_strain = 4. * alpha * de / gd;
+          }
+          c_pressure = 2. * s.eta_pressure;
+        }
+        for (unsigned int b = 0; b < nu; ++b)
+        {
+          double ug = 0.;
+          if (convect)
+            for (unsigned int d = 0; d < dim; ++d)
+              ug += s.u[d] * g[d][b];
+          m[b] = wr * (a0 * N[b] + ug);
+          if (newton)
+            for (unsigned int cc = 0; cc < dim; ++cc)
+            {
+              double x = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                x += D[cc][d] * g[d][b];
+              DG[cc][b] = x;
+            }
+        }
+        if (newton)
+          add_velocity_blocks<dim, true>(g,
+                                         N,
+                                         m,
+                                         DG,
+                                         w * s.eta,
+                                         w * c_strain,
+                                         convect ? wr * s.grad_u
+                                                 : Tensor<2, dim>(),
+                                         A.data());
+        else
+          add_velocity_blocks<dim, false>(
+            g, N, m, DG, w * s.eta, 0., Tensor<2, dim>(), A.data());
+
+        for (unsigned int cc = 0; cc < dim; ++cc)
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            const double ga  = -w * g[cc][a];
+            const double dga = newton ? w * c_pressure * DG[cc][a] : 0.;
+            for (unsigned int p = 0; p < np; ++p)
+            {
+              BT[cc][a][p] += (ga + dga) * Np[p];
+              B[cc][p][a] += ga * Np[p];
+            }
+          }
+        if (schur)
+          for (unsigned int p = 0; p < np; ++p)
+            for (unsigned int r = 0; r < np; ++r)
+            {
+              const unsigned i = ref.pressure_dof[p], j = ref.pressure_dof[r];
+              local_mass(i, j) += Np[p] * Np[r] / s.eta * w;
+              if (laplace)
+              {
+                double gg = 0.;
+                for (unsigned int d = 0; d < dim; ++d)
+                  gg += geometry.gp[q][d][p] * geometry.gp[q][d][r];
+                local_laplace(i, j) += gg / s.rho * w;
+              }
+            }
+      }
+
+      // The blocks in the FESystem's local order.
+      for (unsigned int cc = 0; cc < dim; ++cc)
+        for (unsigned int a = 0; a < nu; ++a)
+        {
+          const unsigned int i = ref.velocity_dof[cc][a];
+          for (unsigned int d = 0; d < dim; ++d)
+            for (unsigned int b = 0; b < nu; ++b)
+              local_matrix(i, ref.velocity_dof[d][b])
+                = A[((cc * dim + d) * nu + a) * nu + b];
+          for (unsigned int p = 0; p < np; ++p)
+          {
+            local_matrix(i, ref.pressure_dof[p]) = BT[cc][a][p];
+            local_matrix(ref.pressure_dof[p], i) = B[cc][p][a];
+          }
+        }
+
+      // Open boundaries: the weak Dirichlet term of the preconditioner's
+      // Laplacian (the traction fixes the pressure there; penalty c/h with
+      // the cell's mean 1/rho), which makes it Cahouet-Chabard's and
+      // non-singular.
+      if (laplace && laplace_open_penalty > 0. && boundary.has_open_boundary()
+          && c.cell->at_boundary())
+        for (const unsigned int f : c.cell->face_indices())
+          if (c.cell->face(f)->at_boundary()
+              && boundary.is_open(c.cell->face(f)->boundary_id()))
+          {
+            fe_face_values.reinit(c.cell, f);
+            double inv_rho = 0., volume = 0.;
+            for (unsigned int q = 0; q < nq; ++q)
+              inv_rho += st[q].JxW / st[q].rho, volume += st[q].JxW;
+            const double pen = laplace_open_penalty * inv_rho / volume
+                               / c.cell->minimum_vertex_distance();
+            for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+              for (unsigned int p = 0; p < np; ++p)
+                for (unsigned int r = 0; r < np; ++r)
+                {
+                  const unsigned i = ref.pressure_dof[p],
+                                 j = ref.pressure_dof[r];
+                  local_laplace(i, j) += pen * fe_face_values.shape_value(i, q)
+                                         * fe_face_values.shape_value(j, q)
+                                         * fe_face_values.JxW(q);
+                }
+          }
+
+      for (unsigned int k = 0; k < ndc; ++k)
+        dof_indices[k] = c.dofs[k];
+      if (c.scatter != Scatter::generic && have_csr)
+        add_matrix(cell_data, c, local_matrix, csr, nb);
+      else
+        zero_constraints.distribute_local_to_global(local_matrix,
+                                                    dof_indices,
+                                                    system_matrix);
       if (schur)
         zero_constraints.distribute_local_to_global(local_mass,
                                                     dof_indices,
@@ -309,22 +716,23 @@ namespace slump::fem
                                                     pressure_laplace);
     }
 
-    if (matrix)
-      system_matrix.compress(VectorOperation::add);
+    system_matrix.compress(VectorOperation::add);
     if (schur)
       pressure_mass.compress(VectorOperation::add);
     if (laplace)
       pressure_laplace.compress(VectorOperation::add);
-    system_rhs.compress(VectorOperation::add);
-    load_vector.compress(VectorOperation::add);
-    load_norm = load_vector.l2_norm();
-    return system_rhs.l2_norm();
   }
 
-  template double NavierStokesSolver<2>::assemble(const VectorType &,
-                                                  const TimeDiscretisation &,
-                                                  Linearisation);
-  template double NavierStokesSolver<3>::assemble(const VectorType &,
-                                                  const TimeDiscretisation &,
-                                                  Linearisation);
+  template double
+  NavierStokesSolver<2>::assemble_residual(const VectorType &,
+                                           const TimeDiscretisation &);
+  template double
+  NavierStokesSolver<3>::assemble_residual(const VectorType &,
+                                           const TimeDiscretisation &);
+  template void
+  NavierStokesSolver<2>::assemble_matrix(const TimeDiscretisation &,
+                                         Linearisation);
+  template void
+  NavierStokesSolver<3>::assemble_matrix(const TimeDiscretisation &,
+                                         Linearisation);
 } // namespace slump::fem

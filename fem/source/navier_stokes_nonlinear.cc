@@ -32,6 +32,9 @@ namespace slump::fem
 
     double residual = 0., tolerance = 0.;
     double previous_residual = 0., previous_forcing = 0.;
+    assembly_timer.start();
+    residual = assemble_residual(current, td);
+    assembly_timer.stop();
     for (unsigned int k = 0;; ++k)
     {
       const bool use_newton
@@ -40,12 +43,6 @@ namespace slump::fem
           && (k == 0
               || residual <= nonlinear.newton_switch_tolerance
                                * stats.initial_residual);
-      assembly_timer.start();
-      residual
-        = assemble(current,
-                   td,
-                   use_newton ? Linearisation::newton : Linearisation::picard);
-      assembly_timer.stop();
       if (!std::isfinite(residual))
         throw slump::RunFailure(
           "nonlinear solver: the residual is not finite (NaN or inf) at "
@@ -80,6 +77,11 @@ namespace slump::fem
         break;
       }
 
+      assembly_timer.start();
+      assemble_matrix(td,
+                      use_newton ? Linearisation::newton
+                                 : Linearisation::picard);
+      assembly_timer.stop();
       solve_timer.start();
       update = 0.;
       {
@@ -130,7 +132,9 @@ namespace slump::fem
       if (use_newton && nonlinear.line_search && nonlinear_problem)
       {
         // Backtracking on |R|: accept alpha when |R(U + alpha dU)| <=
-        // (1 - 1e-4 alpha) |R(U)|, halving alpha otherwise.
+        // (1 - 1e-4 alpha) |R(U)|, halving alpha otherwise. The last
+        // residual evaluated is the accepted one (and its state the next
+        // linearisation point).
         double alpha = 1.;
         for (unsigned int l = 0;; ++l)
         {
@@ -138,23 +142,29 @@ namespace slump::fem
           trial.add(alpha, update);
           evaluation_point = trial;
           assembly_timer.start();
-          const double r_trial
-            = assemble(evaluation_point, td, Linearisation::residual_only);
+          const double r_trial = assemble_residual(evaluation_point, td);
           assembly_timer.stop();
           if ((std::isfinite(r_trial)
                && r_trial <= (1. - 1e-4 * alpha) * residual)
               || l >= nonlinear.maximum_line_search_steps)
+          {
+            residual = r_trial;
             break;
+          }
           alpha *= 0.5;
         }
         record.step_length = alpha;
+        current            = trial;
       }
       else
       {
         trial = base;
         trial += update;
+        current = trial;
+        assembly_timer.start();
+        residual = assemble_residual(current, td);
+        assembly_timer.stop();
       }
-      current = trial;
       stats.history.push_back(record);
     }
 

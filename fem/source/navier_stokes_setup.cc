@@ -37,7 +37,7 @@ namespace slump::fem
       , boundary(boundary)
       , equations(equations)
       , nonlinear(nonlinear)
-      , linear_solver(linear, triangulation.get_communicator())
+      , linear_solver(linear, triangulation.get_communicator(), &timer)
       , timer(timer)
       , pcout(std::cout,
               Utilities::MPI::this_mpi_process(triangulation.get_communicator())
@@ -46,6 +46,7 @@ namespace slump::fem
       , dof_handler(triangulation)
       , quadrature(3)
       , face_quadrature(3)
+      , reference(fe, quadrature)
   {
     // auto: the exact tangent with the direct solver (quadratic Newton),
     // ASPECT's 0.9 with the AMG-preconditioned FGMRES.
@@ -57,6 +58,13 @@ namespace slump::fem
 
   template <int dim> NavierStokesSolver<dim>::~NavierStokesSolver()
   {
+    {
+      const auto s = linear_solver.direct_statistics();
+      std::cerr << "TMPSTATS analyses " << s.analyses << " " << s.analysis_time
+                << " factorisations " << s.factorisations << " "
+                << s.factorise_time << " solves " << s.solves << " "
+                << s.solve_time << std::endl;
+    }
     linear_solver.clear();
   }
 
@@ -144,6 +152,10 @@ namespace slump::fem
     system_rhs.reinit(owned_partitioning, comm);
     update.reinit(owned_partitioning, comm);
     load_vector.reinit(owned_partitioning, comm);
+
+    cell_data.reinit(
+      dof_handler, zero_constraints, system_matrix, current, system_rhs);
+    state.valid = false;
 
     std::vector<std::vector<bool>> modes;
     DoFTools::extract_constant_modes(dof_handler,

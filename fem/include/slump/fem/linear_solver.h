@@ -19,7 +19,12 @@
 //           (Trilinos ML, elliptic, higher-order elements, the constant
 //           modes of each velocity component).
 //
-// Factorisations are rebuilt for every solve. The AMG hierarchies are
+// The direct solver analyses the sparsity pattern once per mesh and
+// refactorises numerically for each new matrix ('Direct solver reuse =
+// analysis'); with 'factorisation' it keeps the factors of an earlier matrix
+// as the preconditioner of FGMRES on the new one, and refactorises when
+// FGMRES needs more than 'Maximum reuse iterations' (the matrix has moved too
+// far from the factorised one). The AMG hierarchies are
 // rebuilt by policy ('Preconditioner rebuild'): every nonlinear iteration,
 // at the first iteration of each time step, or adaptively (kept across
 // iterations and time steps until the mesh changes - clear() - or the
@@ -31,9 +36,11 @@
 // (cheap, and eta changes in every nonlinear iteration).
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 
+#include <slump/fem/direct_solver.h>
 #include <slump/fem/types.h>
 
 #include <memory>
@@ -49,8 +56,17 @@ namespace slump::fem
       direct,
       fgmres
     };
-    Type         type                      = Type::direct;
-    std::string  direct_package            = "Amesos_Mumps";
+    Type        type            = Type::direct;
+    std::string direct_package  = "Amesos_Mumps";
+    std::string direct_ordering = "amd";
+    enum class DirectReuse
+    {
+      none,
+      analysis,
+      factorisation
+    };
+    DirectReuse  direct_reuse              = DirectReuse::factorisation;
+    unsigned int maximum_reuse_iterations  = 8;
     double       relative_tolerance        = 1e-8;
     unsigned int maximum_iterations        = 1000;
     unsigned int restart                   = 100;
@@ -111,7 +127,10 @@ namespace slump::fem
       double laplace_scale = 1.;
     };
 
-    LinearSolver(const LinearSolverParameters &parameters, MPI_Comm comm);
+    /// timer (optional): sections for the direct solver's phases.
+    LinearSolver(const LinearSolverParameters &parameters,
+                 MPI_Comm                      comm,
+                 dealii::TimerOutput          *timer = nullptr);
 
     const LinearSolverParameters &parameters() const
     {
@@ -133,6 +152,12 @@ namespace slump::fem
 
     /// Forget factorisations and preconditioners (after a mesh change).
     void clear();
+
+    /// The direct solver's analyses, factorisations and their seconds.
+    DirectSolver::Statistics direct_statistics() const
+    {
+      return direct ? direct->statistics() : DirectSolver::Statistics();
+    }
 
     /// Solve system x = b from x = 0. pressure_mass / pressure_laplace are
     /// the Schur-complement matrices (FGMRES only; laplace null for steady
@@ -156,17 +181,24 @@ namespace slump::fem
   private:
     LinearSolverParameters         prm;
     MPI_Comm                       comm;
+    dealii::TimerOutput           *timer;
     std::vector<std::vector<bool>> velocity_modes;
     /// FGMRES iterations per decade of residual reduction of the first solve
     /// after the last AMG build (adaptive rebuild), and of the last solve.
     double reference_rate = 0., last_rate = 0.;
     bool   fresh = false; // no solve yet with the current AMG
 
-    void build_amg(const MatrixType &system, const MatrixType *laplace);
+    void   build_amg(const MatrixType &system, const MatrixType *laplace);
+    Result solve_direct(const MatrixType &system,
+                        VectorType       &x,
+                        const VectorType &b,
+                        const Request    &request);
 
-    std::unique_ptr<dealii::SolverControl>                     direct_control;
-    std::unique_ptr<dealii::TrilinosWrappers::SolverDirect>    direct;
-    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> velocity_amg;
+    std::unique_ptr<DirectSolver> direct;
+    /// The last FGMRES solve with kept factors needed more than half the
+    /// allowed iterations: refactorise for the next one.
+    bool direct_stale = false;
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG>    velocity_amg;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionJacobi> mass_jacobi;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG>    laplace_amg;
   };

@@ -33,6 +33,7 @@
 #include <slump/fem/equations.h>
 #include <slump/fem/linear_solver.h>
 #include <slump/fem/material_model.h>
+#include <slump/fem/navier_stokes_cell_data.h>
 #include <slump/fem/nonlinear_solver_parameters.h>
 #include <slump/fem/time_stepping.h>
 #include <slump/fem/types.h>
@@ -176,11 +177,16 @@ namespace slump::fem
       newton
     };
 
-    /// Assemble the residual R(U) (and the matrix of the linearisation);
-    /// returns |R| with constrained entries zero; sets load_norm.
-    double assemble(const VectorType         &U,
-                    const TimeDiscretisation &td,
-                    Linearisation             linearisation);
+    /// Assemble the residual R(U) and the load vector, keeping the state
+    /// and the material at every quadrature point (the linearisation point
+    /// of the next assemble_matrix()); returns |R| with constrained entries
+    /// zero; sets load_norm.
+    double assemble_residual(const VectorType &U, const TimeDiscretisation &td);
+
+    /// The matrix of the linearisation at the state of the last
+    /// assemble_residual() (and the Schur-complement matrices for FGMRES).
+    void assemble_matrix(const TimeDiscretisation &td,
+                         Linearisation             linearisation);
 
     void make_constraints(double time);
 
@@ -217,5 +223,11 @@ namespace slump::fem
     double         load_norm = 0.;
     VectorType     evaluation_point; // ghosted (line search)
     PhaseEvaluator phase_evaluator;  // empty: single phase
+
+    /// Tabulated shape data, per-cell data of the mesh, and the quadrature
+    /// state of the last residual evaluation (navier_stokes_cell_data.h).
+    const TaylorHoodReference<dim> reference;
+    CellAssemblyData<dim>          cell_data;
+    QuadratureState<dim>           state;
   };
 } // namespace slump::fem
