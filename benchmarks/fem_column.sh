@@ -1,84 +1,153 @@
 #!/bin/bash
-# Benchmark of the two-phase column collapse (issue 6): the paper's Fig. 4
-# case (parameter_files/column_collapse.prm) to t = 5 at the default
-# resolution (finest level 5: Q2 cells of L_D/128, velocity nodes at the
-# paper's finest cell L_D/2^8), then the mesh-convergence table of the
-# front at t = 5 for the finest levels 4, 5, 6.
+# Benchmark of the two-phase column collapse: the paper's Fig. 4 case
+# (parameter_files/column_collapse.prm) to t = 5 at the finest levels 5 and
+# 6 (and 7 when level 6 on 2 ranks took under 30 s, so that level 7 fits in
+# about 2 minutes), on 1 and 2 MPI ranks, side by side with a baseline
+# built from a git worktree of a named commit, in the same run: each
+# configuration runs the current build, then the baseline, one after the
+# other, so the ratio is measured on the same machine under the same load.
 #
-#   benchmarks/fem_column.sh [BUILD_DIR] [NP] [--no-study]
+#   benchmarks/fem_column.sh [--build DIR] [--base-commit COMMIT]
+#                            [--base-tree DIR] [--levels "5 6"]
+#                            [--ranks "1 2"] [--no-base] [--no-7]
 #
-# Prints wall time, steps, cells, DoFs, nonlinear and linear iterations,
-# time per step and the TimerOutput split (assembly, linear solve, level
-# set, adaptation, measurements, ...). Writes into BUILD_DIR/benchmark_column.
+# The baseline worktree (default: a worktree of COMMIT in
+# ../slump-base-COMMIT next to the repository) is created with
+# `git worktree add` and built (Release) when it has no build/fem/slump-fem;
+# it runs its own parameter_files/column_collapse.prm (the entries of its
+# version). Printed per run: wall time, steps, linearisations per step,
+# factorisations (the baseline factorises at every linear solve), the time
+# per phase (TimerOutput: assembly, linear solve, level set, measurements,
+# mesh = setup + adaptation), steps not converged, the front at t = 5, the
+# area drift, and the load average (uptime) just before the run; then the
+# ratios of the current build to the baseline. Writes into
+# DIR/benchmark_column/ (DIR: the current build).
 set -e
 here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-np=${2:-1}
-exe=$build/fem/slump-fem
-out=$build/benchmark_column
+build=$here/build
+base_commit=15211a0
+base_tree=
+levels="5 6"
+ranks="1 2"
+with_base=1
+try7=1
+while [ $# -gt 0 ]; do
+  case $1 in
+    --build) build=$2; shift 2 ;;
+    --base-commit) base_commit=$2; shift 2 ;;
+    --base-tree) base_tree=$2; shift 2 ;;
+    --levels) levels=$2; shift 2 ;;
+    --ranks) ranks=$2; shift 2 ;;
+    --no-base) with_base=0; shift ;;
+    --no-7) try7=0; shift ;;
+    *) echo "fem_column.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+build=$(cd "$build" && pwd)
 py=/usr/bin/python3
+out=$build/benchmark_column
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-npargs=()
-if [ "$np" -gt 1 ]; then npargs=(--np "$np"); fi
+export OMPI_MCA_rmaps_base_oversubscribe=1
 
-run_level() { # level directory [--set ...]
-  level=$1 dir=$2
-  shift 2
-  $py "$here/tests/fem/column/column_test.py" run "$exe" \
-    "$here/parameter_files/column_collapse.prm" "$dir" "${npargs[@]}" "$@" \
+if [ $with_base = 1 ]; then
+  [ -n "$base_tree" ] || base_tree=$(dirname "$here")/slump-base-$base_commit
+  if [ ! -d "$base_tree" ]; then
+    git -C "$here" worktree add --detach "$base_tree" "$base_commit"
+  fi
+  have=$(git -C "$base_tree" rev-parse HEAD)
+  want=$(git -C "$here" rev-parse "$base_commit^{commit}")
+  if [ "$have" != "$want" ]; then
+    echo "fem_column.sh: $base_tree is at $have, not $base_commit ($want)" >&2
+    exit 2
+  fi
+  if [ ! -x "$base_tree/build/fem/slump-fem" ]; then
+    cmake -S "$base_tree" -B "$base_tree/build" -DCMAKE_BUILD_TYPE=Release
+    cmake --build "$base_tree/build" -j2 --target slump-fem
+  fi
+fi
+echo "current: $(git -C "$here" rev-parse --short HEAD)$(git -C "$here" diff --quiet HEAD -- fem common || echo ' (+ uncommitted changes)'), build $build"
+[ $with_base = 1 ] && echo "baseline: $base_commit ($want), worktree $base_tree"
+
+run() { # tree directory level np
+  local tree=$1 dir=$2 level=$3 np=$4
+  local npargs=()
+  [ "$np" -gt 1 ] && npargs=(--np "$np")
+  uptime | sed 's/.*load average: //' > "$dir.load"
+  $py "$tree/tests/fem/column/column_test.py" run "$tree/build/fem/slump-fem" \
+    "$tree/parameter_files/column_collapse.prm" "$dir" "${npargs[@]}" \
     --set "Mesh refinement/Maximum level=$level" \
     --set "Output/Write fields=false" --set "Output/Write PNG=false" \
     --set "Checkpoint/Interval=0" \
-    --set "Checkpoint/Resume=false" > "$dir.log" 2>&1
+    --set "Checkpoint/Resume=false" > "$dir.log" 2>&1 || {
+    echo "run $dir failed (log $dir.log)" >&2
+    tail -5 "$dir.log" >&2
+    return 1
+  }
 }
 
-report() { # directory
-  $py - "$1" <<'PY'
-import csv, json, sys
-d = sys.argv[1]
-s = json.load(open(d + "/summary.json"))
-rows = list(csv.DictReader(open(d + "/time_series.csv")))
-cells = max(int(float(r["cells"])) for r in rows)
-dofs = max(int(float(r["dofs"])) for r in rows)
-print("  wall time %.1f s, %d steps, %.3f s/step, max %d cells / %d flow DoFs"
-      % (s["wall_time_s"], s["n_steps"], s["wall_time_s"] / s["n_steps"], cells, dofs))
-print("  nonlinear iterations %d (%.2f/step), linear iterations %d"
-      % (s["nonlinear_iterations"], s["nonlinear_iterations"] / s["n_steps"],
-         s["linear_iterations"]))
-print("  front %.4f (R0 = %g), height %.4f, rupture angle %s deg (Eq. 5 %.2f), area drift %.2e, verdict %s"
-      % (s["runout_final"], s["runout_initial"], s["height_final"],
-         "%.2f" % s["rupture_angle_deg"] if s["rupture_angle_deg"] is not None else "n/a",
-         s["rupture_angle_eq5_deg"], s["area_drift"], s["verdict"]))
-print("  ratio to the peer (Basilisk uniform 256^2, 87-120 s on one core): %.1f-%.1fx"
-      % (87. / s["wall_time_s"], 120. / s["wall_time_s"]))
+table() { # the run directories
+  $py - "$@" <<'PY'
+import json, re, sys
+head = ("%-9s %-3s %-3s %7s %5s %6s %6s %6s %6s %6s %6s %6s %5s %8s %9s  %s"
+        % ("build", "L", "np", "wall s", "steps", "lin/st", "fact", "asm s",
+           "solve", "lset", "meas", "mesh", "!conv", "front", "area dr", "load"))
+print(head)
+rows = {}
+for d in sys.argv[1:]:
+    s = json.load(open(d + "/summary.json"))
+    phases = {}
+    for line in open(d + ".log"):
+        f = [x.strip() for x in line.split("|")]
+        if len(f) >= 6 and re.match(r"^\d+$", f[2] or "x"):
+            avg = float(f[4].rstrip("s"))
+            phases[f[1]] = phases.get(f[1], 0.) + avg
+    asm = sum(v for k, v in phases.items() if k.startswith("assembly"))
+    mesh = phases.get("setup", 0.) + phases.get("adaptation", 0.)
+    name, level, np = d.rsplit("/", 1)[1].split("_")
+    fact = s.get("factorisations", s["linear_iterations"])
+    print("%-9s %-3s %-3s %7.1f %5d %6.2f %6d %6.1f %6.1f %6.1f %6.1f %6.1f %5d %8.4f %9.2e  %s"
+          % (name, level[1:], np[2:], s["wall_time_s"], s["n_steps"],
+             s["nonlinear_iterations"] / s["n_steps"], fact, asm,
+             phases.get("linear solve", 0.), phases.get("level set", 0.),
+             phases.get("measurements", 0.), mesh, s["steps_not_converged"],
+             s["runout_final"], s["area_drift"], open(d + ".load").read().strip()))
+    rows[(name, level, np)] = s
+print()
+for (name, level, np), s in sorted(rows.items()):
+    b = rows.get(("baseline", level, np))
+    if name == "current" and b:
+        print("L%s np %s: %.1fx faster than the baseline (%.1f s against %.1f s); "
+              "front %+.2e, area drift %.2e against %.2e"
+              % (level[1:], np[2:], b["wall_time_s"] / s["wall_time_s"],
+                 s["wall_time_s"], b["wall_time_s"],
+                 s["runout_final"] - b["runout_final"], s["area_drift"],
+                 b["area_drift"]))
+for (name, level, np), s in sorted(rows.items()):
+    o = rows.get((name, level, "np1"))
+    if np == "np2" and o:
+        print("%s L%s: 2 ranks %.2fx the speed of 1 (front 1 vs 2 ranks %+.2e)"
+              % (name, level[1:], o["wall_time_s"] / s["wall_time_s"],
+                 s["runout_final"] - o["runout_final"]))
 PY
-  echo "  TimerOutput:"
-  sed -n '/Section/,$p' "$1.log" | grep '^|' | sed 's/^/  /'
 }
 
-echo "== reference case, finest level 5, $np rank(s) =="
-run_level 5 "$out/level5"
-report "$out/level5"
-echo "== the same, stopping once the flow has stopped, at most 2 linearisations a step =="
-run_level 5 "$out/level5_fast" --set "Stability/Stop when stopped=true" \
-  --set "Nonlinear solver/Maximum iterations=2"
-report "$out/level5_fast"
-if [ "$3" != "--no-study" ]; then
-  for level in 4 6; do
-    echo "== finest level $level =="
-    run_level $level "$out/level$level"
-    report "$out/level$level"
+dirs=()
+for level in $levels; do
+  for np in $ranks; do
+    d=$out/current_L${level}_np$np
+    run "$here" "$d" "$level" "$np" && dirs+=("$d")
+    if [ $with_base = 1 ]; then
+      d=$out/baseline_L${level}_np$np
+      run "$base_tree" "$d" "$level" "$np" && dirs+=("$d")
+    fi
   done
-  echo "== mesh convergence of the front at t = 5 =="
-  printf "  %-6s %-12s %-10s %-10s %-10s\n" level "finest h" front height "angle"
-  for level in 4 5 6; do
-    $py - "$out/level$level" $level <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1] + "/summary.json"))
-print("  %-6s %-12.5f %-10.4f %-10.4f %-10s" % (sys.argv[2], s["finest_cell"],
-      s["runout_final"], s["height_final"],
-      "%.2f" % s["rupture_angle_deg"] if s["rupture_angle_deg"] is not None else "n/a"))
-PY
-  done
+done
+# Level 7 (the current build only) when level 6 on 2 ranks promises it
+# under about 2 minutes (the cost grows about 4x a level).
+l6=$out/current_L6_np2/summary.json
+if [ $try7 = 1 ] && [ -f "$l6" ] && $py -c "import json,sys; sys.exit(0 if json.load(open('$l6'))['wall_time_s'] < 30 else 1)"; then
+  d=$out/current_L7_np2
+  run "$here" "$d" 7 2 && dirs+=("$d")
 fi
+table "${dirs[@]}"

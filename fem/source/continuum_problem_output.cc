@@ -208,6 +208,11 @@ namespace slump::fem
                 (unsigned long)state.steps_not_converged);
     summary.set("nonlinear_converged", state.steps_not_converged == 0);
     summary.set("final_residual", state.final_residual);
+    // The direct solver's work (this process's solver, since the start or
+    // the resume of the last cycle).
+    const auto direct = flow->direct_statistics();
+    summary.set("direct_analyses", (unsigned long)direct.analyses);
+    summary.set("factorisations", (unsigned long)direct.factorisations);
     summary.set("assembly_time_s", state.assembly_time);
     summary.set("solve_time_s", state.solve_time);
     summary.set("max_velocity", final_max_velocity);

@@ -8,10 +8,9 @@
 #include <Amesos_Mumps.h>
 #include <Epetra_LinearProblem.h>
 
-#include <map>
-#include <fstream>
-#include <cstdlib>
 #include <Epetra_CrsMatrix.h>
+
+#include <map>
 
 namespace slump::fem
 {
@@ -82,20 +81,6 @@ namespace slump::fem
       scope
         = std::make_unique<TimerOutput::Scope>(*timer, "direct factorisation");
     factorised = false;
-    if (std::getenv("SLUMP_DUMP") && stats.factorisations == 20)
-    { // TMPDUMP
-      const Epetra_CrsMatrix &m = A.trilinos_matrix();
-      std::ofstream f(std::getenv("SLUMP_DUMP"));
-      f.precision(17);
-      f << m.NumMyRows() << " " << m.NumMyNonzeros() << "\n";
-      for (int r = 0; r < m.NumMyRows(); ++r)
-      {
-        int n; double *v; int *idx;
-        m.ExtractMyRowView(r, n, v, idx);
-        for (int k = 0; k < n; ++k)
-          f << m.GRID(r) << " " << m.GCID(idx[k]) << " " << v[k] << "\n";
-      }
-    }
     if (solver->NumericFactorization() != 0)
       throw slump::RunFailure("linear solver: the factorisation with " + package
                               + " failed (singular matrix?)");

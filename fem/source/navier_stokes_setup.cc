@@ -58,13 +58,6 @@ namespace slump::fem
 
   template <int dim> NavierStokesSolver<dim>::~NavierStokesSolver()
   {
-    {
-      const auto s = linear_solver.direct_statistics();
-      std::cerr << "TMPSTATS analyses " << s.analyses << " " << s.analysis_time
-                << " factorisations " << s.factorisations << " "
-                << s.factorise_time << " solves " << s.solves << " "
-                << s.solve_time << std::endl;
-    }
     linear_solver.clear();
   }
 

@@ -152,6 +152,11 @@ namespace slump::fem
     {
       return dof_handler.n_dofs();
     }
+    /// The direct solver's analyses and factorisations since construction.
+    DirectSolver::Statistics direct_statistics() const
+    {
+      return linear_solver.direct_statistics();
+    }
 
     /// Two-phase hook: fills MaterialInputs::phase at the points
     /// of a quadrature on a cell before every material evaluation of the
