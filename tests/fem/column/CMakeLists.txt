@@ -91,10 +91,15 @@ column_check(mpi_runout "column_serial_t1;column_mpi2_t1"
 #    every 10 steps: killed (SIGKILL) after its second checkpoint and
 #    resumed, the run ends with the runout of the uninterrupted run to 1e-8;
 #    SIGTERM writes a checkpoint and exits with code 4, and the run resumed
-#    from it also repeats the uninterrupted one to 1e-8.
+#    from it also repeats the uninterrupted one to 1e-8. The direct solver
+#    refactorises every matrix here ('Direct solver reuse = analysis'):
+#    with the default, the kept factors precondition FGMRES, whose answer
+#    then depends, within the solve's tolerance, on when the factors were
+#    made, which a resumed run (no factors yet) cannot repeat bit for bit.
 add_test(NAME fem.column.restart
   COMMAND ${SLUMP_PYTHON} ${_col_py} restart $<TARGET_FILE:slump-fem>
           ${_col_prm}/column_collapse.prm ${_col_out}/restart
+          --set "Linear solver/Direct solver reuse=analysis"
           --set "Mesh refinement/Maximum level=4"
           --set "Output/Write fields=false"
           --set "Output/Write PNG=false"
