@@ -10,7 +10,10 @@
 #   benchmarks/fem_column.sh [--build DIR] [--base-commit COMMIT]
 #                            [--base-tree DIR] [--levels "5 6"]
 #                            [--ranks "1 2"] [--no-base] [--no-7]
+#                            [--set SECTION/ENTRY=VALUE]...
 #
+# --set overrides an entry in both builds' runs (it must exist in both
+# schemas, e.g. "Time stepping/End time=0.5" for a quick check).
 # The baseline worktree (default: a worktree of COMMIT in
 # ../slump-base-COMMIT next to the repository) is created with
 # `git worktree add` and built (Release) when it has no build/fem/slump-fem;
@@ -31,6 +34,7 @@ levels="5 6"
 ranks="1 2"
 with_base=1
 try7=1
+sets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --build) build=$2; shift 2 ;;
@@ -40,6 +44,7 @@ while [ $# -gt 0 ]; do
     --ranks) ranks=$2; shift 2 ;;
     --no-base) with_base=0; shift ;;
     --no-7) try7=0; shift ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
     *) echo "fem_column.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -49,6 +54,8 @@ out=$build/benchmark_column
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# Ranks yield the core while they wait (the machine may be shared).
+export OMPI_MCA_mpi_yield_when_idle=1
 
 if [ $with_base = 1 ]; then
   [ -n "$base_tree" ] || base_tree=$(dirname "$here")/slump-base-$base_commit
@@ -79,7 +86,7 @@ run() { # tree directory level np
     --set "Mesh refinement/Maximum level=$level" \
     --set "Output/Write fields=false" --set "Output/Write PNG=false" \
     --set "Checkpoint/Interval=0" \
-    --set "Checkpoint/Resume=false" > "$dir.log" 2>&1 || {
+    --set "Checkpoint/Resume=false" "${sets[@]}" > "$dir.log" 2>&1 || {
     echo "run $dir failed (log $dir.log)" >&2
     tail -5 "$dir.log" >&2
     return 1

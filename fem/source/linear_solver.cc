@@ -45,7 +45,7 @@ namespace slump::fem
       "and solve times).");
     prm.declare_entry(
       "Direct solver reuse",
-      "factorisation",
+      "analysis",
       Patterns::Selection("none|analysis|factorisation"),
       "What the direct solver keeps from one solve to the next on the same "
       "mesh. none: analysis (ordering, symbolic factorisation) and numerical "
@@ -55,7 +55,10 @@ namespace slump::fem
       "an earlier matrix precondition FGMRES on the new one (solving to the "
       "nonlinear iteration's forcing tolerance) until FGMRES would need more "
       "than 'Maximum reuse iterations', when the current matrix is "
-      "refactorised.");
+      "refactorised. factorisation pays with Picard iterations (the "
+      "column: 138 factorisations for 450 linear solves); Newton to 1e-6 "
+      "with these inexact solves failed to converge on a stopping Bagnold "
+      "layer, hence analysis by default.");
     prm.declare_entry("Maximum reuse iterations",
                       "8",
                       Patterns::Integer(1),
