@@ -65,7 +65,7 @@ namespace slump::fem
       analysis,
       factorisation
     };
-    DirectReuse  direct_reuse              = DirectReuse::factorisation;
+    DirectReuse  direct_reuse              = DirectReuse::analysis;
     unsigned int maximum_reuse_iterations  = 8;
     double       relative_tolerance        = 1e-8;
     unsigned int maximum_iterations        = 1000;
