@@ -22,6 +22,7 @@ add_library(slump_fem
   source/continuum_checkpoint.cc
   source/continuum_problem.cc
   source/continuum_problem_output.cc
+  source/direct_solver.cc
   source/equations.cc
   source/geometry.cc
   source/interface_refinement.cc
@@ -29,6 +30,7 @@ add_library(slump_fem
   source/linear_solver.cc
   source/material_model.cc
   source/navier_stokes_assembly.cc
+  source/navier_stokes_cell_data.cc
   source/navier_stokes_nonlinear.cc
   source/navier_stokes_setup.cc
   source/nonlinear_solver_parameters.cc
