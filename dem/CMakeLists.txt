@@ -1,6 +1,7 @@
 # dem: the contact-dynamics (Moreau-Jean, NSGS) library for 2-D rigid disks
 # and walls, and the thin executable slump-dem.
 add_library(slump_dem
+  source/bond_model.cc
   source/checkpoint.cc
   source/column_experiment.cc
   source/contact_graph.cc

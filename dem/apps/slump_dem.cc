@@ -112,7 +112,7 @@ main(int argc, char **argv)
         }
         ColumnExperiment experiment(column, p.rain_box, std::cout);
         auto             parameters = p.simulation;
-        parameters.law.bond         = 0.; // the preparation is cohesionless
+        parameters.law = experiment.preparation_law(p.simulation.law);
         Simulation sim(make_rain_box(experiment.preparation(), placement),
                        parameters);
         Runner     runner(p, std::cout);

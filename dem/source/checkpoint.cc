@@ -112,7 +112,7 @@ namespace slump::dem
     w.put<std::uint64_t>(sys.walls.size());
     for (const auto &wall : sys.walls)
     {
-      w.put<std::uint8_t>(wall.kind == Wall::Kind::segment);
+      w.put<std::uint8_t>(std::uint8_t(wall.kind));
       for (double v : {wall.px,
                        wall.py,
                        wall.qx,
@@ -120,9 +120,11 @@ namespace slump::dem
                        wall.nx,
                        wall.ny,
                        wall.vx,
-                       wall.vy})
+                       wall.vy,
+                       wall.radius})
         w.put(v);
       w.put<std::uint8_t>(wall.active);
+      w.put<std::uint8_t>(wall.cohesive);
       w.put(wall.name);
     }
     const auto &g = contact_graph;
@@ -205,8 +207,11 @@ namespace slump::dem
     sys.walls.resize(r.get<std::uint64_t>());
     for (auto &wall : sys.walls)
     {
-      wall.kind
-        = r.get<std::uint8_t>() ? Wall::Kind::segment : Wall::Kind::half_plane;
+      const auto kind = r.get<std::uint8_t>();
+      if (kind > std::uint8_t(Wall::Kind::disk))
+        throw std::runtime_error("checkpoint '" + file_name
+                                 + "': unknown wall kind");
+      wall.kind = Wall::Kind(kind);
       for (double *v : {&wall.px,
                         &wall.py,
                         &wall.qx,
@@ -214,9 +219,11 @@ namespace slump::dem
                         &wall.nx,
                         &wall.ny,
                         &wall.vx,
-                        &wall.vy})
+                        &wall.vy,
+                        &wall.radius})
         *v = r.get<double>();
-      wall.active = r.get<std::uint8_t>();
+      wall.active   = r.get<std::uint8_t>();
+      wall.cohesive = r.get<std::uint8_t>();
       r.get(wall.name);
     }
     auto &g = contact_graph;

@@ -43,6 +43,14 @@ namespace slump::dem
                       "true",
                       Bool(),
                       "Cohesion only for the contacts of the prepared column.");
+    prm.declare_entry(
+      "Preparation friction",
+      "frictional",
+      dealii::Patterns::Selection("frictional|frictionless"),
+      "frictional: the grains rain and settle with the Contact law's "
+      "friction; frictionless: with friction 0 between grains and against "
+      "the walls during the rain and the settling (a denser packing), "
+      "restored before cohesion is switched on.");
     prm.declare_entry("Cohesion steps",
                       std::to_string(d.cohesion_steps),
                       Integer(0),
@@ -126,6 +134,8 @@ namespace slump::dem
     bond              = prm.get_double("Bond number");
     cohesion_existing_only
       = prm.get_bool("Cohesion only for existing contacts");
+    frictionless_preparation
+      = prm.get("Preparation friction") == "frictionless";
     cohesion_steps        = prm.get_integer("Cohesion steps");
     rest_criterion        = prm.get_double("Rest criterion");
     rest_ignored_fraction = prm.get_double("Rest ignored fraction");
@@ -171,6 +181,21 @@ namespace slump::dem
     grains.width      = width;
     grains.n_disks    = unsigned(
       std::ceil(1.15 * 0.8 * width * prm.height_over_d * d_mean / area));
+    // A rough floor reaches beyond the runout of a column of aspect ratio
+    // a = H0/R0 <= 3 on either side (R_inf - R0 ~ 1.2 a R0 = 1.2 H0 for 2-D
+    // columns, Lajeunesse et al. 2005).
+    grains.floor_extension = 2. * prm.height_over_d * d_mean;
+  }
+
+  ContactLaw ColumnExperiment::preparation_law(const ContactLaw &law)
+  {
+    friction            = law.friction;
+    wall_friction       = law.wall_friction;
+    ContactLaw prepared = law;
+    prepared.bond       = 0.; // the preparation is cohesionless
+    if (prm.frictionless_preparation)
+      prepared.friction = prepared.wall_friction = 0.;
+    return prepared;
   }
 
   RainBoxParameters ColumnExperiment::preparation() const
@@ -252,8 +277,11 @@ namespace slump::dem
       if (sim.system().walls[w].name == "left"
           || sim.system().walls[w].name == "right")
         sim.remove_wall(w);
-    t_release  = sim.time();
-    at_release = sim.statistics();
+    t_release               = sim.time();
+    at_release              = sim.statistics();
+    const Coordination held = coordination(sim); // walls still in place
+    z_release               = held.z;
+    zc_release              = held.z_cohesive;
     write_grains(sim, "grains_release.csv");
     log << "Column: released at t = " << sim.time() << " s (phi "
         << phi_prepared << ", H0 = " << top / d_mean << " d)\n";
@@ -320,15 +348,22 @@ namespace slump::dem
       throw std::runtime_error("cannot write " + grains_directory + "/" + name);
   }
 
-  void ColumnExperiment::start_cohesion(Simulation &sim)
+  void ColumnExperiment::restore_contact_law(Simulation &sim) const
   {
     auto &law                  = sim.parameters().law;
     law.bond                   = prm.bond;
-    law.cohesion_start_time    = sim.time();
-    t_cohesion                 = sim.time();
+    law.cohesion_start_time    = t_cohesion;
     law.cohesion_existing_only = prm.cohesion_existing_only;
-    current                    = Phase::cohesion;
-    step_start                 = sim.step_number();
+    law.friction               = friction;
+    law.wall_friction          = wall_friction;
+  }
+
+  void ColumnExperiment::start_cohesion(Simulation &sim)
+  {
+    t_cohesion = sim.time();
+    restore_contact_law(sim);
+    current    = Phase::cohesion;
+    step_start = sim.step_number();
   }
 
   void ColumnExperiment::resume_prepared(const std::vector<double> &s,
@@ -417,7 +452,9 @@ namespace slump::dem
                            double(at_release.unconverged_steps),
                            at_release.detection_time,
                            at_release.solve_time,
-                           at_release.update_time})
+                           at_release.update_time,
+                           z_release,
+                           zc_release})
       s.push_back(v);
     return s;
   }
@@ -425,7 +462,7 @@ namespace slump::dem
   void ColumnExperiment::set_state(const std::vector<double> &s,
                                    Simulation                &sim)
   {
-    if (s.size() < 13 || s.size() != 13 + std::size_t(s[12]) + 7)
+    if (s.size() < 13 || s.size() != 13 + std::size_t(s[12]) + 9)
       throw std::runtime_error("the restart file holds no column experiment "
                                "state (written by another case?)");
     current      = Phase(int(s[0]));
@@ -451,14 +488,11 @@ namespace slump::dem
     at_release.detection_time    = r[4];
     at_release.solve_time        = r[5];
     at_release.update_time       = r[6];
+    z_release                    = r[7];
+    zc_release                   = r[8];
     if (current == Phase::cohesion || current == Phase::slump
         || current == Phase::done)
-    {
-      auto &law                  = sim.parameters().law;
-      law.bond                   = prm.bond;
-      law.cohesion_start_time    = t_cohesion;
-      law.cohesion_existing_only = prm.cohesion_existing_only;
-    }
+      restore_contact_law(sim);
   }
 
   void ColumnExperiment::fill_summary(const Simulation &sim, Summary &s) const
@@ -473,6 +507,13 @@ namespace slump::dem
     s.set("H0_over_d_target", prm.height_over_d);
     s.set("R0_over_d", prm.half_width_over_d);
     s.set("phi_prepared", phi_prepared);
+    s.set("Z_release", z_release);
+    s.set("Zc_release", zc_release);
+    s.set("preparation_friction",
+          std::string(prm.frictionless_preparation ? "frictionless"
+                                                   : "frictional"));
+    s.set("floor", std::string(grains.rough_floor ? "glued grains" : "flat"));
+    s.set("floor_bonds", grains.floor_bonds);
     s.set("phi", phi_final);
     s.set("dX", done ? std::optional<double>(dx) : std::optional<double>());
     s.set("dY", done ? std::optional<double>(dy) : std::optional<double>());
@@ -515,7 +556,10 @@ namespace slump::dem
                   const SimulationParameters &p)
   {
     const auto &l = p.law;
-    return {{"format of the prepared column", 1.},
+    // The cohesion range is not in the key: it acts only once cohesion is
+    // on (a cohesionless step is the same for any range, since no pair
+    // beyond the alert distance enters the problem either way).
+    return {{"format of the prepared column", 2.},
             {"Column/Height", c.height_over_d},
             {"Column/Half width", c.half_width_over_d},
             {"Solver/Seed", double(p.seed)},
@@ -529,7 +573,9 @@ namespace slump::dem
             {"Contact law/Restitution", l.restitution},
             {"Contact law/Friction", l.friction},
             {"Contact law/Wall friction", l.wall_friction},
-            {"Contact law/Cohesion range", l.cohesion_range},
+            {"Column/Preparation friction",
+             c.frictionless_preparation ? 1. : 0.},
+            {"Rain box/Floor", r.rough_floor ? 1. : 0.},
             {"Time/Time step", p.time_step},
             {"Time/Theta", p.theta},
             {"Time/Gravity", p.gravity},

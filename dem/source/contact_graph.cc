@@ -1,5 +1,4 @@
-#include <slump/common/discrete_bridge.h>
-
+#include <slump/dem/bond_model.h>
 #include <slump/dem/contact_graph.h>
 
 #include <algorithm>
@@ -112,8 +111,7 @@ namespace slump::dem
   void ContactGraph::rebuild(const Disks             &disks,
                              const std::vector<Wall> &walls,
                              const double             rough,
-                             const double             bond,
-                             const double             gravity,
+                             const AdhesionRule      &adhesion_rule,
                              const bool               new_pair_cohesive)
   {
     find_pairs(disks, walls, rough);
@@ -152,9 +150,7 @@ namespace slump::dem
       const double m_other = new_wall[p]
                                ? std::numeric_limits<double>::infinity()
                                : disks.mass[new_b[p]];
-      adh[p]               = bond > 0. && gravity > 0.
-                               ? adhesion_force(bond, disks.mass[k], m_other, gravity)
-                               : 0.;
+      adh[p]               = adhesion_rule.force(disks.mass[k], m_other);
     }
 
     // Blocks: disks left and right of the median abscissa.

@@ -64,4 +64,46 @@ namespace slump::dem
     }
     return result;
   }
+
+  AdhesionStatistics adhesion_statistics(const Simulation &sim)
+  {
+    AdhesionStatistics result;
+    const auto        &d   = sim.system().disks;
+    const auto        &c   = sim.contacts();
+    const auto        &g   = sim.graph();
+    const auto         n   = sim.parameters().law.bond_normalisation;
+    result.mean_grain_mass = mean_grain_mass(d);
+    double sum             = 0.;
+    for (std::size_t k = 0; k < c.size(); ++k)
+    {
+      const std::uint32_t p = c.pair[k];
+      if (g.wall[p] || c.r_n[k] == 0.)
+        continue;
+      sum += adhesion_mass(n,
+                           d.mass[g.a[p]],
+                           d.mass[g.b[p]],
+                           result.mean_grain_mass);
+      ++result.n_contacts;
+    }
+    if (result.n_contacts > 0 && result.mean_grain_mass > 0.)
+      result.per_bond = sum / result.n_contacts / result.mean_grain_mass;
+    return result;
+  }
+
+  void summarise_cohesion(const Simulation &sim, Summary &s)
+  {
+    const auto              &law = sim.parameters().law;
+    const AdhesionStatistics a   = adhesion_statistics(sim);
+    s.set("bond_model", bond_model_name(law.bond_model));
+    s.set("bond_normalisation",
+          bond_normalisation_name(law.bond_normalisation));
+    s.set("cohesion_range", law.cohesion_range);
+    s.set("adhesion_per_bond",
+          a.n_contacts ? std::optional<double>(a.per_bond)
+                       : std::optional<double>());
+    s.set("adhesion_over_weight",
+          a.n_contacts ? std::optional<double>(law.bond * a.per_bond)
+                       : std::optional<double>());
+    s.set("mean_grain_mass", a.mean_grain_mass);
+  }
 } // namespace slump::dem

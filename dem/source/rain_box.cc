@@ -25,18 +25,46 @@ namespace slump::dem
     require_positive("Rain box/Density", density);
     require_non_negative("Rain box/Drop height", drop_height);
     require_non_negative("Rain box/Initial speed", initial_speed);
+    require_non_negative("Rain box/Floor extension", floor_extension);
   }
+
+  namespace
+  {
+    // The glued grains of a rough floor, left to right over [x0, x1], from
+    // their own stream (seeded from the placement generator's state without
+    // drawing from it, so the rain is the same over either floor).
+    void add_floor_grains(System                  &s,
+                          const RainBoxParameters &p,
+                          const Rng               &placement)
+    {
+      Rng          rng(placement.state[0] ^ 0xf1002f1002f1002fULL);
+      const double x0 = -p.floor_extension, x1 = p.width + p.floor_extension;
+      double       right = x0; // right end of the last grain
+      while (right < x1)
+      {
+        const double r = 0.5 * rng.uniform(p.min_diameter, p.max_diameter);
+        s.walls.push_back(Wall::disk(right + r, -r, r, "floor grain"));
+        right += 2. * r;
+      }
+    }
+  } // namespace
 
   System make_rain_box(const RainBoxParameters &p, Rng &rng)
   {
     p.check();
     System s;
-    s.walls.push_back(Wall::half_plane(0., 0., 0., 1., "floor"));
+    s.walls.push_back(Wall::half_plane(
+      0., p.rough_floor ? -p.max_diameter : 0., 0., 1., "floor"));
     if (p.side_walls)
     {
       s.walls.push_back(Wall::half_plane(0., 0., 1., 0., "left"));
       s.walls.push_back(Wall::half_plane(p.width, 0., -1., 0., "right"));
     }
+    if (p.rough_floor)
+      add_floor_grains(s, p, rng);
+    for (auto &w : s.walls)
+      if (w.name == "floor" || w.name == "floor grain")
+        w.cohesive = p.floor_bonds;
     // Lattice of sites of size 1.1 d_max; each disk goes to a random free
     // site (random order of the sites) with a jitter that keeps it inside
     // its site, so no two disks overlap.

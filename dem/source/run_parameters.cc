@@ -73,8 +73,31 @@ namespace slump::dem
     prm.declare_entry("Bond number",
                       "0",
                       Double(),
-                      "Cohesion: F_adh = Bond m_ij g, m_ij = (2/m_i + "
-                      "2/m_j)^-1 (wall mass infinite); >= 0, 0: no cohesion.");
+                      "Cohesion: F_adh = Bond m g, m given by Bond "
+                      "normalisation; >= 0, 0: no cohesion.");
+    prm.declare_entry(
+      "Bond normalisation",
+      "pair mass",
+      Selection("pair mass|harmonic mean|mean grain mass"),
+      "The mass m in F_adh = Bond m g. pair mass (default): m_ij = (2/m_i + "
+      "2/m_j)^-1, the paper's Eq. 11 (m/4 for two equal grains, m_i/2 "
+      "against a wall); harmonic mean: (1/2 (1/m_i + 1/m_j))^-1, four times "
+      "Eq. 11 (m for equal grains, 2 m_i against a wall); mean grain mass: "
+      "m_p = rho pi d^2/4 with d the mean diameter, the same for every pair "
+      "(Eq. 14, the normalisation of the bridge Eqs. 15-22). summary.json "
+      "gives the mean F_adh / (m_p g) the run used (adhesion_over_weight).");
+    prm.declare_entry(
+      "Bond model",
+      "range",
+      Selection("range|force threshold"),
+      "range: a pair is cohesive while its gap is within the Cohesion "
+      "range (pulled shut with at most F_adh), and with Cohesion only for "
+      "existing contacts a pair that opens beyond it loses its cohesion for "
+      "good; force threshold: a bond forms on a pair whose gap is within "
+      "the Cohesion range, holds the contact shut with a tension of at most "
+      "F_adh whatever the gap, and breaks for good when the tension would "
+      "exceed F_adh (the paper's 'maximum value attainable by a force in "
+      "extension before the contact is disrupted').");
     prm.declare_entry("Friction threshold",
                       "shifted cone",
                       Selection("paper|shifted cone"),
@@ -96,7 +119,8 @@ namespace slump::dem
     prm.declare_entry("Cohesion range",
                       "1e-6",
                       Double(),
-                      "Largest gap at which cohesion acts, m (>= 0).");
+                      "Largest gap at which cohesion acts (Bond model "
+                      "range) or a bond forms (force threshold), m (>= 0).");
     prm.leave_subsection();
 
     prm.enter_subsection("Solver");
@@ -190,6 +214,21 @@ namespace slump::dem
                       std::to_string(r.initial_speed),
                       Double(),
                       "Speed of the random initial velocities, m/s.");
+    prm.declare_entry(
+      "Floor",
+      "flat",
+      Selection("flat|glued grains"),
+      "flat: the floor y = 0 is a half-plane with the Wall friction; glued "
+      "grains: a rough floor, a row of fixed disks (diameters from the same "
+      "distribution, side by side, their tops at y = 0) under the box and, "
+      "for a column, twice H0 beyond each side wall, above a flat floor one "
+      "maximum diameter lower that catches the grains that roll past its "
+      "ends.");
+    prm.declare_entry("Floor bonds",
+                      "true",
+                      Bool(),
+                      "Whether grains bond (cohesion) to the floor: the flat "
+                      "floor and the glued grains.");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
@@ -264,6 +303,9 @@ namespace slump::dem
     s.law.cohesion_existing_only
       = prm.get_bool("Cohesion only for existing contacts");
     s.law.cohesion_range = prm.get_double("Cohesion range");
+    s.law.bond_model     = bond_model_from_name(prm.get("Bond model"));
+    s.law.bond_normalisation
+      = bond_normalisation_from_name(prm.get("Bond normalisation"));
     prm.leave_subsection();
 
     prm.enter_subsection("Solver");
@@ -290,6 +332,8 @@ namespace slump::dem
     rain_box.density       = prm.get_double("Density");
     rain_box.drop_height   = prm.get_double("Drop height");
     rain_box.initial_speed = prm.get_double("Initial speed");
+    rain_box.rough_floor   = prm.get("Floor") == "glued grains";
+    rain_box.floor_bonds   = prm.get_bool("Floor bonds");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

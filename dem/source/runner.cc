@@ -207,5 +207,6 @@ namespace slump::dem
     const Coordination z = coordination(sim);
     s.set("Z", z.z);
     s.set("Zc", z.z_cohesive);
+    summarise_cohesion(sim, s);
   }
 } // namespace slump::dem

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace slump::dem
@@ -77,6 +78,22 @@ namespace slump::dem
   // gap is then within the cohesion range are marked and no other pair ever
   // becomes cohesive; a marked pair that opens beyond the range loses its
   // cohesion for good.
+  AdhesionRule Simulation::adhesion_rule() const
+  {
+    return {prm.law.bond,
+            prm.gravity,
+            mean_grain_mass(sys.disks),
+            prm.law.bond_normalisation};
+  }
+
+  BondRule Simulation::bond_rule() const
+  {
+    return {prm.law.bond_model,
+            prm.law.cohesion_existing_only,
+            prm.law.cohesion_range,
+            rebuild_alert};
+  }
+
   void Simulation::switch_cohesion_on()
   {
     cohesion_on = true;
@@ -85,8 +102,7 @@ namespace slump::dem
     contact_graph.rebuild(sys.disks,
                           sys.walls,
                           prm.rough_distance * rmax,
-                          prm.law.bond,
-                          prm.gravity,
+                          adhesion_rule(),
                           !prm.law.cohesion_existing_only);
     rebuild_needed      = false;
     steps_since_rebuild = 0;
@@ -95,22 +111,25 @@ namespace slump::dem
     max_move2           = 0.;
     rebuild_alert       = prm.alert_distance * rmax;
     rebuild_rough       = prm.rough_distance * rmax;
-    const auto &d       = sys.disks;
+    const auto    &d    = sys.disks;
+    const BondRule rule = bond_rule();
     for (std::size_t p = 0; p < contact_graph.size(); ++p)
     {
-      if (!prm.law.cohesion_existing_only)
-      {
-        contact_graph.cohesive[p] = 1;
-        continue;
-      }
       const std::uint32_t a = contact_graph.a[p], b = contact_graph.b[p];
       double              g;
       if (contact_graph.wall[p])
+      {
+        if (!sys.walls[b].cohesive)
+        {
+          contact_graph.cohesive[p] = bond_state::none;
+          continue;
+        }
         g = wall_gap(sys.walls[b], d.x[a], d.y[a], d.radius[a]).gap;
+      }
       else
         g = std::hypot(d.x[b] - d.x[a], d.y[b] - d.y[a]) - d.radius[a]
             - d.radius[b];
-      contact_graph.cohesive[p] = g <= prm.law.cohesion_range ? 1 : 0;
+      contact_graph.cohesive[p] = rule.initial_state(g);
     }
   }
 
@@ -138,8 +157,7 @@ namespace slump::dem
       contact_graph.rebuild(sys.disks,
                             sys.walls,
                             rough,
-                            prm.law.bond,
-                            prm.gravity,
+                            adhesion_rule(),
                             cohesion_on && !prm.law.cohesion_existing_only);
       rebuild_needed      = false;
       steps_since_rebuild = 0;
@@ -160,6 +178,13 @@ namespace slump::dem
     const auto            t2 = Clock::now();
 
     update();
+    if (cohesion_on && prm.law.bond_model == BondModel::force_threshold)
+      diagnostics.bonds_broken
+        = break_saturated_bonds(contact_set,
+                                slots,
+                                prm.theta * prm.time_step,
+                                prm.law.cohesion_range,
+                                contact_graph);
     const auto t3 = Clock::now();
 
     diagnostics.sweeps    = s.sweeps;
@@ -190,7 +215,8 @@ namespace slump::dem
       = law.friction_threshold == FrictionThreshold::shifted_cone;
     const std::size_t n = d.size();
     // No pair farther apart than this enters the problem.
-    const double reach_margin = std::max(alert, law.cohesion_range);
+    const double   reach_margin = std::max(alert, law.cohesion_range);
+    const BondRule bonds        = bond_rule();
 
     auto &g = contact_graph;
     contact_set.clear();
@@ -231,7 +257,8 @@ namespace slump::dem
           un0    = (d.vx[a] - w.vx) * nx + (d.vy[a] - w.vy) * ny;
           slot_i = std::uint32_t(slots.size()); // the wall's own slot
           slot_j = g.slot_of[a];
-          mu     = law.wall_friction;
+          // A glued grain rubs like a grain.
+          mu = w.kind == Wall::Kind::disk ? law.friction : law.wall_friction;
         }
         else
         {
@@ -242,8 +269,9 @@ namespace slump::dem
           const double reach = d.radius[a] + d.radius[b] + reach_margin;
           if (d2 > reach * reach)
           {
-            if (cohesion_on && law.cohesion_existing_only)
-              g.cohesive[p] = 0; // beyond the cohesion range: broken
+            if (cohesion_on) // far beyond the range: a bond breaks
+              bonds.acts(std::numeric_limits<double>::infinity(),
+                         g.cohesive[p]);
             g.r_n[p] = g.r_t[p] = 0.;
             continue;
           }
@@ -257,15 +285,10 @@ namespace slump::dem
           slot_j = g.slot_of[b];
           mu     = law.friction;
         }
-        // Cohesion: on, allowed for this pair, and within range.
-        bool cohesive = false;
-        if (cohesion_on && g.cohesive[p])
-        {
-          if (gap <= law.cohesion_range)
-            cohesive = true;
-          else if (law.cohesion_existing_only)
-            g.cohesive[p] = 0; // broken for good
-        }
+        // Cohesion: on, a wall that bonds, and the bond model's rule.
+        const bool cohesive = cohesion_on
+                              && (!g.wall[p] || sys.walls[b].cohesive)
+                              && bonds.acts(gap, g.cohesive[p]);
         double c_n;
         if (restitution && gap <= 0.)
           c_n = law.restitution * std::min(un0, 0.);

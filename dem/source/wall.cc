@@ -46,6 +46,22 @@ namespace slump::dem
     return w;
   }
 
+  Wall Wall::disk(const double       px,
+                  const double       py,
+                  const double       r,
+                  const std::string &name)
+  {
+    if (!(r > 0.))
+      throw std::invalid_argument("wall '" + name + "': radius must be > 0");
+    Wall w;
+    w.kind = Kind::disk;
+    w.px = w.qx = px;
+    w.py = w.qy = py;
+    w.radius    = r;
+    w.name      = name;
+    return w;
+  }
+
   WallGap
   wall_gap(const Wall &w, const double x, const double y, const double r)
   {
@@ -53,6 +69,16 @@ namespace slump::dem
     {
       const double d = (x - w.px) * w.nx + (y - w.py) * w.ny;
       return {d - r, w.nx, w.ny, x - d * w.nx, y - d * w.ny};
+    }
+    if (w.kind == Wall::Kind::disk)
+    {
+      const double dx = x - w.px, dy = y - w.py;
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d == 0.) // concentric: any normal
+        return {-r - w.radius, 0., 1., w.px, w.py + w.radius};
+      const double nx = dx / d, ny = dy / d;
+      return {
+        d - r - w.radius, nx, ny, w.px + w.radius * nx, w.py + w.radius * ny};
     }
     // Closest point of the segment to the centre.
     const double ex = w.qx - w.px, ey = w.qy - w.py;

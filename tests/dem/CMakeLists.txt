@@ -20,8 +20,9 @@ set(regex_negative_diameter "Rain box/Minimum diameter = -0.004")
 set(regex_negative_friction "Contact law/Friction = -0.5")
 set(regex_restitution_above_one "Contact law/Restitution = 1.5")
 set(regex_negative_bond "Contact law/Bond number = -1")
+set(regex_unknown_bond_model "unknown_bond_model.prm:2: .*glue.*Bond model")
 foreach(name unknown_entry wrong_type negative_diameter negative_friction
-             restitution_above_one negative_bond)
+             restitution_above_one negative_bond unknown_bond_model)
   set(regex "${regex_${name}}")
   add_test(NAME dem_bad_${name}
     COMMAND ${SLUMP_PYTHON} ${CMAKE_SOURCE_DIR}/tests/expect_failure.py
@@ -100,7 +101,8 @@ set_tests_properties(dem_verification_scalar_kernel PROPERTIES
 # cohesive contacts in tension (Z_c > 0.5; the paper's Fig. 12: 0.75-1.3 at
 # Bond 50-125); and the same seed gives the same grains bit for bit.
 set(DEM_COLUMN ${CMAKE_CURRENT_SOURCE_DIR}/column)
-foreach(run column_bond0 column_bond150 column_bond150_again)
+foreach(run column_bond0 column_bond150 column_bond150_again
+            column_prep_frictional column_prep_frictionless)
   add_test(NAME dem_${run}
     COMMAND $<TARGET_FILE:slump-dem> ${DEM_COLUMN}/${run}.prm
     WORKING_DIRECTORY ${DEM_OUT})
@@ -127,6 +129,22 @@ add_test(NAME dem_column_same_seed_same_grains
 set_tests_properties(dem_column_same_seed_same_grains PROPERTIES
   LABELS validation
   FIXTURES_REQUIRED "dem_column_bond150;dem_column_bond150_again")
+
+# The preparation by frictionless rain (friction 0 while the grains rain
+# and settle, restored before cohesion): on the same seed it packs denser
+# than the frictional rain. The margin 0.01 is above the spread of the
+# frictional rain's phi_prepared from one realisation to the next
+# (0.798-0.813 over the sizes and seeds of the reduced series B) and below
+# the gain measured (0.838 against 0.813 at this size, doc/dem.md): 2-D
+# frictionless disks pack towards random close packing, frictional ones
+# stop looser (the runs column_prep_*, above).
+add_test(NAME dem_frictionless_rain_is_denser
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_summaries.py
+          ${DEM_OUT}/column_prep_frictionless/summary.json phi_prepared >
+          ${DEM_OUT}/column_prep_frictional/summary.json 0.01)
+set_tests_properties(dem_frictionless_rain_is_denser PROPERTIES
+  LABELS validation
+  FIXTURES_REQUIRED "dem_column_prep_frictional;dem_column_prep_frictionless")
 
 # A column run stopped during the slump (End time 0.55 s, after the release
 # at about 0.46 s) and restarted from its checkpoint ends with the same

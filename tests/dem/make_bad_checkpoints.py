@@ -10,4 +10,5 @@ data = open(good, "rb").read()
 assert data[:8] == b"SLUMPDEM", "not a slump-dem checkpoint"
 open(truncated, "wb").write(data[: len(data) // 2])
 version = struct.unpack("<I", data[8:12])[0]
-open(wrong, "wb").write(data[:8] + struct.pack("<I", version + 98) + data[12:])
+assert version != 99, "the wrong version must differ from the file's"
+open(wrong, "wb").write(data[:8] + struct.pack("<I", 99) + data[12:])

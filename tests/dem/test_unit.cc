@@ -94,6 +94,150 @@ TEST(DemLocalSolver, AdhesionForceOfAWall)
   EXPECT_DOUBLE_EQ(slump::adhesion_force(1., 2., 2., 1.), 0.5);
 }
 
+// The Bond normalisations (bond_model.h) for known size distributions,
+// F_adh / (Bond m_p g) with m_p the mass of a grain of the mean diameter:
+// - two sizes, 4 and 6 mm, masses 16/25 and 36/25 of m_p: the pair mass of
+//   Eq. 11 gives m_i m_j / (2 (m_i + m_j)) = 0.16 (4-4), 0.36 (6-6) and
+//   576/2600 (4-6) m_p; the harmonic mean four times these; the mean grain
+//   mass 1; against a wall m/2, 2 m and m_p (exact up to round-off);
+// - diameters uniform in [4, 6] mm (the paper's grains), over independent
+//   pairs: 0.24677 (pair mass), 0.98709 (harmonic mean), 1 (the values
+//   doc/dem.md states; the double integral by the midpoint rule on 2000^2
+//   points, converged to 1e-8). Here 400 midpoint diameters stand for the
+//   distribution: the midpoint rule's error (d_max - d_min)^2 / (24 n^2)
+//   times the integrand's curvature is below 1e-6, and the stated values
+//   are rounded to 5e-6.
+TEST(DemBonds, NormalisationsGiveTheStatedMeanAdhesion)
+{
+  const double rho = 2600., g = 9.81, bond = 7.;
+  Disks        two;
+  two.add(0., 0., 0.002, rho);
+  two.add(1., 0., 0.003, rho);
+  const double m_p = mean_grain_mass(two);
+  EXPECT_NEAR(m_p, rho * M_PI * 0.005 * 0.005 / 4., 1e-15);
+  const double m4 = two.mass[0], m6 = two.mass[1];
+  struct Case
+  {
+    BondNormalisation n;
+    double            f44, f66, f46, wall4;
+  };
+  for (const Case &c :
+       {Case{BondNormalisation::pair_mass, 0.16, 0.36, 576. / 2600., 0.32},
+        Case{BondNormalisation::harmonic_mean,
+             0.64,
+             1.44,
+             4. * 576. / 2600.,
+             1.28},
+        Case{BondNormalisation::mean_grain_mass, 1., 1., 1., 1.}})
+  {
+    const AdhesionRule rule{bond, g, m_p, c.n};
+    const double       w = bond * m_p * g;
+    EXPECT_NEAR(rule.force(m4, m4) / w, c.f44, 1e-14);
+    EXPECT_NEAR(rule.force(m6, m6) / w, c.f66, 1e-14);
+    EXPECT_NEAR(rule.force(m4, m6) / w, c.f46, 1e-14);
+    EXPECT_NEAR(rule.force(m6, m4) / w, c.f46, 1e-14);
+    EXPECT_NEAR(rule.force(m4, INFINITY) / w, c.wall4, 1e-14);
+  }
+
+  Disks     uniform;
+  const int n = 400;
+  for (int k = 0; k < n; ++k)
+    uniform.add(k, 0., 0.5 * (0.004 + 0.002 * (k + 0.5) / n), rho);
+  const double mp = mean_grain_mass(uniform);
+  for (const auto &[normalisation, stated] :
+       {std::pair{BondNormalisation::pair_mass, 0.24677},
+        std::pair{BondNormalisation::harmonic_mean, 0.98709},
+        std::pair{BondNormalisation::mean_grain_mass, 1.}})
+  {
+    const AdhesionRule rule{bond, g, mp, normalisation};
+    double             sum = 0.;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        sum += rule.force(uniform.mass[i], uniform.mass[j]);
+    EXPECT_NEAR(sum / (double(n) * n) / (bond * mp * g), stated, 1e-5)
+      << bond_normalisation_name(normalisation);
+  }
+}
+
+// summary.json's adhesion_per_bond is the threshold the solver used: in a
+// settled cohesive packing (every contact cohesive) the mean of the
+// contacts' cohesive impulses F_adh h over Bond m_p g h equals the
+// statistic, to round-off; for the same contacts the harmonic mean gives
+// four times it and the mean grain mass exactly 1.
+TEST(DemBonds, AdhesionStatisticIsWhatTheSolverUses)
+{
+  RainBoxParameters r;
+  r.n_disks = 80;
+  r.width   = 0.05;
+  Rng                  placement(3);
+  SimulationParameters p;
+  p.law.bond                = 5.;
+  p.law.cohesion_start_time = 0.3;
+  p.law.cohesion_range      = 1e-4;
+  Simulation sim(make_rain_box(r, placement), p);
+  sim.run_until(0.4);
+  const auto  &c = sim.contacts();
+  const auto  &g = sim.graph();
+  const double w = p.law.bond * mean_grain_mass(sim.system().disks) * p.gravity
+                   * p.time_step;
+  double   sum = 0.;
+  unsigned n   = 0;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (!g.wall[c.pair[k]] && c.r_n[k] != 0.)
+    {
+      EXPECT_GT(c.cohesion[k], 0.);
+      sum += c.cohesion[k] / w;
+      ++n;
+    }
+  ASSERT_GT(n, 50u);
+  const AdhesionStatistics pair = adhesion_statistics(sim);
+  EXPECT_EQ(pair.n_contacts, n);
+  EXPECT_NEAR(pair.per_bond, sum / n, 1e-12);
+  EXPECT_GT(pair.per_bond, 0.2);
+  EXPECT_LT(pair.per_bond, 0.3);
+  sim.parameters().law.bond_normalisation = BondNormalisation::harmonic_mean;
+  EXPECT_NEAR(adhesion_statistics(sim).per_bond, 4. * pair.per_bond, 1e-12);
+  sim.parameters().law.bond_normalisation = BondNormalisation::mean_grain_mass;
+  EXPECT_NEAR(adhesion_statistics(sim).per_bond, 1., 1e-14);
+}
+
+// The bond models' bookkeeping (BondRule): the range model acts within the
+// range and, with existing contacts only, breaks beyond it for good; a
+// force-threshold bond forms within the range, then acts at any gap up to
+// the alert distance and breaks beyond it.
+TEST(DemBonds, BondRuleStates)
+{
+  using namespace bond_state;
+  BondRule range{BondModel::range, true, 1e-5, 1e-3};
+  EXPECT_EQ(range.initial_state(5e-6), allowed);
+  EXPECT_EQ(range.initial_state(2e-5), none);
+  std::uint8_t s = allowed;
+  EXPECT_TRUE(range.acts(5e-6, s));
+  EXPECT_FALSE(range.acts(2e-5, s));
+  EXPECT_EQ(s, none);
+  EXPECT_FALSE(range.acts(0., s)); // for good
+  range.existing_only = false;
+  s                   = allowed;
+  EXPECT_FALSE(range.acts(2e-5, s));
+  EXPECT_TRUE(range.acts(0., s)); // re-forms within the range
+
+  BondRule force{BondModel::force_threshold, true, 1e-5, 1e-3};
+  EXPECT_EQ(force.initial_state(5e-6), bonded);
+  EXPECT_EQ(force.initial_state(2e-5), none);
+  s = bonded;
+  EXPECT_TRUE(force.acts(5e-4, s)); // beyond the range, held
+  EXPECT_EQ(s, bonded);
+  EXPECT_FALSE(force.acts(2e-3, s)); // beyond the alert distance
+  EXPECT_EQ(s, none);
+  force.existing_only = false;
+  s                   = force.initial_state(1.);
+  EXPECT_EQ(s, allowed);
+  EXPECT_FALSE(force.acts(2e-5, s));
+  EXPECT_EQ(s, allowed);
+  EXPECT_TRUE(force.acts(5e-6, s)); // touches: bonds
+  EXPECT_EQ(s, bonded);
+}
+
 TEST(DemWalls, HalfPlaneAndSegmentGaps)
 {
   const Wall floor = Wall::half_plane(0., 1., 0., 2.);
@@ -108,6 +252,54 @@ TEST(DemWalls, HalfPlaneAndSegmentGaps)
   const auto below = wall_gap(seg, 0.5, -0.3, 0.1); // both sides solid
   EXPECT_NEAR(below.gap, 0.2, 1e-15);
   EXPECT_DOUBLE_EQ(below.ny, -1.);
+  const Wall grain = Wall::disk(1., 2., 0.5); // a glued grain
+  const auto d     = wall_gap(grain, 4., 6., 1.);
+  EXPECT_NEAR(d.gap, 5. - 0.5 - 1., 1e-15);
+  EXPECT_NEAR(d.nx, 0.6, 1e-15);
+  EXPECT_NEAR(d.ny, 0.8, 1e-15);
+  EXPECT_NEAR(d.cx, 1.3, 1e-15);
+  EXPECT_NEAR(d.cy, 2.4, 1e-15);
+}
+
+// The rough floor: glued grains side by side (each touching the next),
+// their tops at y = 0, covering [-extension, width + extension], with
+// diameters in [d_min, d_max], above the catching floor at y = -d_max; the
+// rain above it is the same as over the flat floor; Floor bonds sets
+// whether the floor walls are cohesive.
+TEST(DemRainBox, RoughFloorOfGluedGrains)
+{
+  RainBoxParameters p;
+  p.n_disks         = 50;
+  p.width           = 0.05;
+  p.rough_floor     = true;
+  p.floor_extension = 0.02;
+  p.floor_bonds     = false;
+  Rng          a(5), b(5);
+  const System rough = make_rain_box(p, a);
+  p.rough_floor      = false;
+  p.floor_bonds      = true;
+  const System flat  = make_rain_box(p, b);
+  EXPECT_EQ(rough.disks.x, flat.disks.x);
+  EXPECT_EQ(rough.disks.radius, flat.disks.radius);
+  EXPECT_EQ(flat.walls.size(), 3u);
+  EXPECT_TRUE(flat.walls[0].cohesive);
+  EXPECT_DOUBLE_EQ(rough.walls[0].py, -p.max_diameter);
+  EXPECT_FALSE(rough.walls[0].cohesive);
+  double right = -p.floor_extension;
+  for (std::size_t w = 3; w < rough.walls.size(); ++w)
+  {
+    const Wall &g = rough.walls[w];
+    EXPECT_EQ(g.kind, Wall::Kind::disk);
+    EXPECT_EQ(g.name, "floor grain");
+    EXPECT_FALSE(g.cohesive);
+    EXPECT_GE(2. * g.radius, p.min_diameter);
+    EXPECT_LE(2. * g.radius, p.max_diameter);
+    EXPECT_NEAR(g.py + g.radius, 0., 1e-15);
+    EXPECT_NEAR(g.px - g.radius, right, 1e-15);
+    right = g.px + g.radius;
+  }
+  EXPECT_GE(right, p.width + p.floor_extension);
+  EXPECT_LT(right, p.width + p.floor_extension + p.max_diameter);
 }
 
 // The rough list equals the brute-force list of pairs within the rough
@@ -126,7 +318,7 @@ TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
     x = 0.03 + (x - 0.03) * 0.93;
   const double rough = 0.3 * s.disks.max_radius();
   ContactGraph g;
-  g.rebuild(s.disks, s.walls, rough, 0., 9.81, false);
+  g.rebuild(s.disks, s.walls, rough, AdhesionRule{}, false);
 
   std::set<std::tuple<unsigned, unsigned, int>> expected, found;
   const auto                                   &d = s.disks;
@@ -183,12 +375,12 @@ TEST(DemDetection, RebuildKeepsImpulses)
   s.disks.add(2.05, 0., 1., 1.);
   s.disks.add(10., 0., 1., 1.);
   ContactGraph g;
-  g.rebuild(s.disks, s.walls, 0.1, 0., 9.81, false);
+  g.rebuild(s.disks, s.walls, 0.1, AdhesionRule{}, false);
   ASSERT_EQ(g.size(), 1u);
   g.r_n[0] = 3.;
   g.r_t[0] = -1.;
   s.disks.add(4.1, 0., 1., 1.);
-  g.rebuild(s.disks, s.walls, 0.1, 0., 9.81, false);
+  g.rebuild(s.disks, s.walls, 0.1, AdhesionRule{}, false);
   ASSERT_EQ(g.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k)
     if (g.a[k] == 0)

@@ -206,6 +206,69 @@ TEST(DemVerification, CohesivePullOffAtBondTwo)
   EXPECT_GT(hang_under_ceiling(1.95), 0.1);
 }
 
+namespace
+{
+  struct Hanging
+  {
+    double        drop;         // m, after 0.3 s
+    double        time;         // s, the end of the run
+    unsigned      broken_steps; // steps in which a bond broke
+    std::uint64_t broken_at;    // the step of the first break (0: none)
+  };
+
+  // A disk touching a ceiling (gap 0), bonded to it by a force-threshold
+  // bond (formed at zero gap, Cohesion range 0) and loaded by its weight:
+  // F_adh = Bond m g / 2 (m_ij = m/2 against a wall), so the tension the
+  // bond must carry is m g = (2 / Bond) F_adh.
+  Hanging hang_on_force_threshold_bond(const double tension_over_adhesion)
+  {
+    const double R = 0.0025;
+    System       s;
+    s.walls.push_back(Wall::half_plane(0., 0., 0., -1., "ceiling"));
+    s.disks.add(0., -R, R, 2600.);
+    auto p               = exact_parameters(2e-4, NormalLaw::restitution);
+    p.law.bond           = 2. / tension_over_adhesion;
+    p.law.bond_model     = BondModel::force_threshold;
+    p.law.cohesion_range = 0.;
+    p.law.cohesion_existing_only = true;
+    Simulation sim(s, p);
+    Hanging    h{0., 0., 0, 0};
+    while (sim.time() < 0.3)
+    {
+      sim.step();
+      if (sim.last_step().bonds_broken > 0)
+      {
+        ++h.broken_steps;
+        if (h.broken_at == 0)
+          h.broken_at = sim.step_number();
+      }
+    }
+    h.drop = -R - sim.system().disks.y[0];
+    h.time = sim.time();
+    return h;
+  }
+} // namespace
+
+// The force-threshold bond (the paper's "maximum value attainable by a
+// force in extension before the contact is disrupted and opens"): loaded at
+// 0.99 F_adh it holds for good (no break, the disk does not move: the
+// solve is exact, drop at round-off < 1e-12 m); at 1.01 F_adh it breaks in
+// the first step (the tension would exceed F_adh, the contact opens) and
+// never bonds again: the disk then falls freely from the end of that step,
+// drop = g (t - h)^2 / 2 up to what the first step gave it, at most the
+// step's acceleration 0.01 g over h carried over t: 0.01 g h t = 6e-6 m.
+TEST(DemVerification, ForceThresholdBondHoldsBelowAndBreaksAboveAdhesion)
+{
+  const Hanging holds = hang_on_force_threshold_bond(0.99);
+  EXPECT_NEAR(holds.drop, 0., 1e-12);
+  EXPECT_EQ(holds.broken_steps, 0u);
+  const Hanging breaks = hang_on_force_threshold_bond(1.01);
+  EXPECT_EQ(breaks.broken_at, 1u);
+  EXPECT_EQ(breaks.broken_steps, 1u);
+  const double h = 2e-4, t = breaks.time;
+  EXPECT_NEAR(breaks.drop, 0.5 * g * (t - h) * (t - h), 0.01 * g * h * t);
+}
+
 // A column of ten disks at rest on the floor: the impulse on the floor over
 // a step equals the total weight times h. The residual error is that of
 // the Gauss-Seidel iterate, bounded by the Quad tolerance 1e-12 times the

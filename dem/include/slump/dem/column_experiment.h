@@ -3,13 +3,14 @@
 // The discrete column experiment of the paper's Section III (issue 5), as a
 // state machine driven after every step of a run:
 //   1. preparation: the grains rain into a container of width 2 R0 without
-//      cohesion until rest (kinetic energy per grain below
-//      rest_criterion m_mean g d_mean, checked every 50 steps after
-//      min_preparation_time, or at max_preparation_time);
+//      cohesion (and optionally without friction) until rest (kinetic energy
+//      per grain below rest_criterion m_mean g d_mean, checked every 50 steps
+//      after min_preparation_time, or at max_preparation_time);
 //   2. trim: the grains whose centre lies above H0 - d_mean/2 are removed,
 //      and the column settles again for settle_time;
-//   3. cohesion: Bond switched on (optionally for the existing contacts
-//      only) for cohesion_steps steps with the walls in place;
+//   3. cohesion: the friction restored and Bond switched on (optionally for
+//      the existing contacts only) for cohesion_steps steps with the walls
+//      in place;
 //   4. release: the side walls are removed; the secondary centres of mass
 //      G, G' of the two halves (x < R0, x > R0) are recorded, with the
 //      grains' positions (the displacements are measured from here);
@@ -36,12 +37,15 @@ namespace slump::dem
 {
   struct ColumnParameters
   {
-    double   height_over_d          = 10.; // H0 / d_mean
-    double   half_width_over_d      = 10.; // R0 / d_mean
-    double   bond                   = 0.;
-    bool     cohesion_existing_only = true;
-    unsigned cohesion_steps         = 500;
-    double   rest_criterion         = 1e-5; // KE per grain / (m g d)
+    double height_over_d          = 10.; // H0 / d_mean
+    double half_width_over_d      = 10.; // R0 / d_mean
+    double bond                   = 0.;
+    bool   cohesion_existing_only = true;
+    // Friction 0 during the rain and the settling, restored before
+    // cohesion is switched on.
+    bool     frictionless_preparation = false;
+    unsigned cohesion_steps           = 500;
+    double   rest_criterion           = 1e-5; // KE per grain / (m g d)
     // Slump at rest: the criterion over the grains without the fastest
     // fraction (grains that left the column roll without resistance on
     // the floor and would keep the kinetic energy up forever).
@@ -78,6 +82,12 @@ namespace slump::dem
                      std::ostream            &log);
 
     RainBoxParameters preparation() const;
+
+    /// The contact law of the preparation made from the run's law: no
+    /// cohesion, and with a frictionless preparation no friction. The
+    /// run's friction coefficients are kept and restored when cohesion is
+    /// switched on.
+    ContactLaw preparation_law(const ContactLaw &law);
 
     /// After every step: advance the phases; true when the experiment is
     /// over.
@@ -124,6 +134,7 @@ namespace slump::dem
                  double            ignored_fraction = 0.) const;
     void trim(Simulation &simulation);
     void start_cohesion(Simulation &simulation);
+    void restore_contact_law(Simulation &simulation) const;
     void release(Simulation &simulation);
     void finish(const Simulation &simulation);
     void write_grains(const Simulation  &simulation,
@@ -141,6 +152,8 @@ namespace slump::dem
     double            phi_prepared = 0., phi_final = 0., height = 0.;
     double            t_prepared = 0., t_release = 0., t_rest = 0.;
     double            t_cohesion = 0.;
+    double            friction = 0.5, wall_friction = 0.5; // after preparation
+    double            z_release = 0., zc_release = 0.;
     std::vector<bool> right_half; // per grain, at release
     double            g0[2][2]   = {{0., 0.}, {0., 0.}}; // half, (x, y)
     double            ginf[2][2] = {{0., 0.}, {0., 0.}};

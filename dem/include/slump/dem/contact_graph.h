@@ -26,6 +26,8 @@
 
 namespace slump::dem
 {
+  struct AdhesionRule;
+
   struct Segment
   {
     unsigned block, colour;
@@ -59,12 +61,11 @@ namespace slump::dem
     /// Rebuild from the disks and active walls: every pair with a gap below
     /// rough_distance. Impulses and cohesion flags of pairs that were in the
     /// old list are kept; new pairs get zero impulses and the cohesion flag
-    /// new_pair_cohesive. adhesion_bond: the Bond number for F_adh.
+    /// new_pair_cohesive. adhesion_rule: F_adh of a pair (bond_model.h).
     void rebuild(const Disks             &disks,
                  const std::vector<Wall> &walls,
                  double                   rough_distance,
-                 double                   bond,
-                 double                   gravity,
+                 const AdhesionRule      &adhesion_rule,
                  bool                     new_pair_cohesive);
 
   private:

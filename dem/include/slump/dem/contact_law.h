@@ -17,15 +17,18 @@
 //   restitution:  c_n = e min(u_n^-, 0) when g <= 0 (Newton's law,
 //                 u_n+ >= -e u_n^- with u_n^- the approach velocity at the
 //                 start of the step); an open contact (g > 0) is not solved;
-//   cohesion:     F_adh = Bond m_ij g, m_ij = (2/m_i + 2/m_j)^-1 (a wall's
-//                 mass is infinite) while g <= the cohesion range: tension
-//                 down to -F_adh h is allowed;
+//   cohesion:     F_adh = Bond m g with m the pair mass of Eq. 11, m_ij =
+//                 (2/m_i + 2/m_j)^-1 (a wall's mass is infinite), or another
+//                 normalisation; the pairs it acts on are those of the bond
+//                 model (bond_model.h): tension down to -F_adh h is allowed;
 //   friction:     s = mu max(r_n, 0) (the paper: the threshold comes from the
 //                 normal force without the cohesive contribution) or
 //                 s = mu r~_n (LMGC90: the cone apex shifted by cohesion).
 //
 // For disks W_nt = 0, so the normal and the tangential problems decouple
 // and the local solve is exact in one pass.
+
+#include <slump/dem/bond_model.h>
 
 #include <algorithm>
 
@@ -52,8 +55,10 @@ namespace slump::dem
     double            bond                = 0.;  // F_adh / (m_ij g)
     FrictionThreshold friction_threshold  = FrictionThreshold::shifted_cone;
     double            cohesion_start_time = 0.;    // cohesion acts from then on
-    bool   cohesion_existing_only         = false; // only contacts present then
-    double cohesion_range                 = 1e-6;  // m, gap up to which it acts
+    bool      cohesion_existing_only      = false; // only contacts present then
+    double    cohesion_range              = 1e-6;  // m, gap up to which it acts
+    BondModel bond_model                  = BondModel::range;
+    BondNormalisation bond_normalisation  = BondNormalisation::pair_mass;
 
     /// Throws std::invalid_argument naming the first bad value.
     void check() const;

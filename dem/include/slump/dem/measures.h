@@ -4,6 +4,8 @@
 // coordination number Z and the cohesive coordination Z_c (the paper's
 // Fig. 12: mean number of tensile cohesive contacts per grain).
 
+#include <slump/common/summary_json.h>
+
 #include <slump/dem/simulation.h>
 
 namespace slump::dem
@@ -26,4 +28,24 @@ namespace slump::dem
 
   /// From the last step's contacts (disk-disk only; walls excluded).
   Coordination coordination(const Simulation &simulation);
+
+  /// The adhesion threshold a run's normalisation gives its contacts,
+  /// against one mean grain weight: per_bond is the mean over the last
+  /// step's loaded disk-disk contacts of F_adh / (Bond m_p g) (m_p the mean
+  /// grain mass of Eq. 14), the factor that turns the run's Bond number into
+  /// the Bond number of the bridge (Eqs. 15-22), F_mean = per_bond Bond m_p
+  /// g. 1 for the mean grain mass; about 1/4 for Eq. 11's pair mass.
+  struct AdhesionStatistics
+  {
+    double   per_bond        = 0.;
+    double   mean_grain_mass = 0.; // m_p, kg/m
+    unsigned n_contacts      = 0;
+  };
+  AdhesionStatistics adhesion_statistics(const Simulation &simulation);
+
+  /// The cohesion figures of a run's summary.json: bond_model,
+  /// bond_normalisation, adhesion_per_bond, adhesion_over_weight (Bond
+  /// times adhesion_per_bond: the mean F_adh / (m_p g) used), and
+  /// mean_grain_mass.
+  void summarise_cohesion(const Simulation &simulation, Summary &summary);
 } // namespace slump::dem

@@ -30,17 +30,18 @@ namespace slump::dem
   /// Figures of one step.
   struct StepDiagnostics
   {
-    std::uint64_t step        = 0; // steps done
-    double        time        = 0.;
-    unsigned      contacts    = 0; // contacts in the step's problem
-    unsigned      compressive = 0; // r_n > 0
-    unsigned      tensile     = 0; // r_n < 0 (cohesive contacts in tension)
-    unsigned      sliding     = 0; // |r_t| at the Coulomb threshold, r != 0
-    unsigned      cohesive    = 0; // contacts where cohesion acts
-    unsigned      sweeps      = 0;
-    double        residual    = 0.; // Quad measure (largest of the three)
-    bool          converged   = true;
-    bool          rebuilt     = false; // rough list rebuilt this step
+    std::uint64_t step         = 0; // steps done
+    double        time         = 0.;
+    unsigned      contacts     = 0; // contacts in the step's problem
+    unsigned      compressive  = 0; // r_n > 0
+    unsigned      tensile      = 0; // r_n < 0 (cohesive contacts in tension)
+    unsigned      sliding      = 0; // |r_t| at the Coulomb threshold, r != 0
+    unsigned      cohesive     = 0; // contacts where cohesion acts
+    unsigned      sweeps       = 0;
+    double        residual     = 0.; // Quad measure (largest of the three)
+    bool          converged    = true;
+    bool          rebuilt      = false; // rough list rebuilt this step
+    unsigned      bonds_broken = 0; // force-threshold bonds broken this step
   };
 
   /// Figures accumulated over the run (they go into the checkpoint, so a
@@ -168,12 +169,17 @@ namespace slump::dem
     /// wrong-version file.
     std::vector<double> read_checkpoint(const std::string &file_name);
 
-    static constexpr std::uint32_t checkpoint_version = 1;
+    static constexpr std::uint32_t checkpoint_version = 2;
+
+    /// F_adh of a pair under the law's Bond number and normalisation (the
+    /// mean grain mass from the current disks).
+    AdhesionRule adhesion_rule() const;
 
   private:
-    void switch_cohesion_on();
-    void assemble();
-    void update();
+    BondRule bond_rule() const;
+    void     switch_cohesion_on();
+    void     assemble();
+    void     update();
 
     System                 sys;
     SimulationParameters   prm;

@@ -1,10 +1,12 @@
 #pragma once
 
 // Walls: rigid obstacles of infinite mass, either half-planes (a floor, the
-// side of a container) or segments (a two-sided finite plate). A wall can be
-// fixed or driven at a prescribed constant velocity, and can be removed
-// during a run (the column release): a removed wall keeps its index but
-// takes no part in detection any more.
+// side of a container), segments (a two-sided finite plate) or disks (a
+// grain glued in place, as in a rough floor). A wall can be fixed or driven
+// at a prescribed constant velocity, can be removed during a run (the
+// column release: a removed wall keeps its index but takes no part in
+// detection any more), and can be excluded from cohesion (no grain bonds to
+// it).
 
 #include <string>
 
@@ -15,7 +17,8 @@ namespace slump::dem
     enum class Kind
     {
       half_plane, // the region (x - p).n >= 0 is free, n the unit normal
-      segment     // the segment [p, q], both sides
+      segment,    // the segment [p, q], both sides
+      disk        // the disk of centre p and radius `radius`
     };
 
     Kind        kind = Kind::half_plane;
@@ -23,7 +26,9 @@ namespace slump::dem
     double      qx = 0., qy = 0.; // second end (segment)
     double      nx = 0., ny = 1.; // unit normal into the free side
     double      vx = 0., vy = 0.; // prescribed velocity (driven wall)
-    bool        active = true;
+    double      radius   = 0.;    // disk
+    bool        active   = true;
+    bool        cohesive = true; // grains may bond to it
     std::string name;
 
     /// A half-plane through (px, py) whose free side is along (nx, ny)
@@ -40,6 +45,10 @@ namespace slump::dem
                         double             qx,
                         double             qy,
                         const std::string &name = "");
+
+    /// A fixed disk of centre (px, py) and radius r > 0.
+    static Wall
+    disk(double px, double py, double r, const std::string &name = "");
   };
 
   /// Gap between a wall and a disk of centre (x, y) and radius r, the unit
