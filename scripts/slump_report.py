@@ -16,10 +16,12 @@ import json
 import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import slump_fidelity  # noqa: E402
 import slump_figures  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -188,18 +190,38 @@ class Report:
                  f"{fit['slope']:.3f} +- {fit['uncertainty']:.3f}", "0.45",
                  f"{fit['n_runs']} cohesive runs, {fit['misclassified']} "
                  "misclassified; " + fit["method"])
-        # Bridge, Eq. 17 and 21; l_c/d per Bond = k (sqrt(mu^2+1) - mu)/4 is
-        # linear in k, so its uncertainty is the slope's times that factor.
+        # The bridge (Eqs. 15-17, 21) and Rumpf-Richefeu (Eqs. 18-22) read
+        # Bond as F_adh / (m_p g) with one mean grain mass m_p (Eq. 14); the
+        # runs' F_adh is Bond a m_p g with a the mean the runs state
+        # (summary.json adhesion_per_bond: about 1/4 for Eq. 11's pair
+        # mass). So the bridge takes k/a, the slope per unit mean adhesion.
+        a, stated = slump_fidelity.adhesion_per_bond(all_rows)
+        k_eff = fit["slope"] / a
+        self.add("mean adhesion per Bond number, a = <F_adh>/(Bond m_p g)",
+                 f"{a:.4f}", "1 if Bond = F_adh/(m_p g) (Eq. 14)",
+                 "from the runs' summary.json (adhesion_per_bond)" if stated
+                 else "assumed: Eq. 11 over random pairs, d in [4, 6] mm")
+        self.add("k per unit mean adhesion, k/a (H_c/d per F_adh/(m_p g))",
+                 f"{k_eff:.3f} +- {fit['uncertainty'] / a:.3f}",
+                 "0.45 (if the paper's Bond is per m_p g)")
+        # Bridge, Eq. 17 and 21 with the mean force: l_c/d = k (sqrt(mu^2+1)
+        # - mu)/4 per Bond, whatever the normalisation (it is Eq. 3 read
+        # backwards), so its uncertainty is the slope's times that factor;
+        # n = L/d depends on the normalisation through k/a.
         for mu, paper_n in ((0.3, "9 (9.38 from k = 0.45)"),
                             (0.5, "11 (11.30)")):
-            j = self.theory(k=fit["slope"], bridge_mu=mu)
+            j = self.theory(k=k_eff, bridge_mu=mu)
             fac = (math.sqrt(mu * mu + 1) - mu) / 4
-            self.add(f"L = n d, n (mu_s = {mu}, Eq. 17)", f"{j['n']:.2f}",
-                     paper_n)
+            self.add(f"L = n d, n (mu_s = {mu}, Eq. 17, mean F_adh)",
+                     f"{j['n']:.2f}", paper_n,
+                     f"{j['n'] * a:.2f} with the runs' Bond read as "
+                     "F_adh/(m_p g)")
             self.add(f"l_c/d per Bond (mu_s = {mu}, Eq. 21)",
-                     f"{j['lc_over_d_per_bond']:.4f} +- "
+                     f"{j['lc_over_d_per_bond'] * a:.4f} +- "
                      f"{fit['uncertainty'] * fac:.4f}",
-                     "0.087 +- 0.005" if mu == 0.3 else "")
+                     "0.087 +- 0.005" if mu == 0.3 else "",
+                     f"per unit F_adh/(m_p g): "
+                     f"{j['lc_over_d_per_bond']:.4f}")
         # Rumpf-Richefeu from the measured phi and Z_c at each Bond, over
         # the columns that stand (Eq. 18 is the strength of a packing at
         # rest; a slumped deposit has lost most of its cohesive bonds).
@@ -213,19 +235,108 @@ class Report:
                 continue
             if b > 0:
                 by_bond.setdefault(b, []).append((phi, zc))
+        # Eq. 18 with the mean contact force a Bond m_p g: the prediction
+        # per Bond number of the runs is the theory's per unit F/(m_p g)
+        # times a.
         for b in sorted(by_bond):
             phi = sum(p for p, _ in by_bond[b]) / len(by_bond[b])
             zc = sum(z for _, z in by_bond[b]) / len(by_bond[b])
-            j = self.theory(bridge_mu=0.3, phi=phi, Zc=zc, bond=b)
+            j = self.theory(bridge_mu=0.3, phi=phi, Zc=zc, bond=b * a)
             self.add(f"Rumpf-Richefeu at Bond {b:g} (standing columns): phi,"
-                     " Z_c -> H_c/d per Bond (mu 0.3, Eq. 20); l_c/d per Bond"
-                     " (Eq. 22)",
+                     " Z_c -> H_c/d per Bond (mu 0.3, Eq. 20, mean F_adh);"
+                     " l_c/d per Bond (Eq. 22)",
                      f"phi {phi:.3f}, Z_c {zc:.2f} -> "
-                     f"{j['rumpf_Hc_over_d_per_bond']:.3f}; "
-                     f"{j['rumpf_lc_over_d_per_bond']:.4f}",
+                     f"{j['rumpf_Hc_over_d_per_bond'] * a:.3f}; "
+                     f"{j['rumpf_lc_over_d_per_bond'] * a:.4f}",
                      "0.426 (phi 0.82, Z_c 1.3); 0.08 +- 0.01",
-                     f"fitted boundary: {fit['slope']:.3f}")
+                     f"fitted boundary: {fit['slope']:.3f}; with Bond read "
+                     "as F_adh/(m_p g): "
+                     f"{j['rumpf_Hc_over_d_per_bond']:.3f}")
         return fit
+
+    # ------------------------------------------------------------ fidelity
+    def fidelity(self):
+        """The fidelity studies: a table per choice, the tornado plot, Fig.
+        12 for the 46 d column and k with its whole uncertainty."""
+        loaded = slump_fidelity.load_all(self.runs)
+        text = ["## Discrete fidelity: the choices the paper leaves open",
+                "", "Reduced series B (H0 = R0 = 10, 16, 22 d), one choice "
+                "varied at a time from the reference (range model, cohesion "
+                "range 1 % of d, pair mass of Eq. 11, frictional rain, flat "
+                "bonded floor, h = 2e-4 s, Quad 1.666e-4). a = mean F_adh / "
+                "(Bond m_p g) of the runs (summary.json); k/a and l_c/d per "
+                "unit F_adh/(m_p g) are the slope and Eq. 21 with Bond read "
+                "as the paper's bridge reads it (Eq. 14). Z_c and Z of the "
+                "standing columns at the end; score: the root mean square "
+                "distance of phi_prepared, Z and Z_c(Bond) from the paper's "
+                "0.85 +- 0.03, 3-3.5 and Fig. 12's line, in units of the "
+                "paper's spread (10 % for Z_c).", ""]
+        reference = None
+        for (study, choice, _), settings in loaded:
+            if not settings:
+                self.missing.append(study)
+                continue
+            text += [f"**{choice}** (`parameter_files/studies/study_{study}"
+                     ".prm`)", "", slump_fidelity.study_table(settings), ""]
+            if study == "dem_fidelity_seeds":
+                reference = settings[0]
+        bars = slump_fidelity.tornado_bars(loaded)
+        if reference and reference.k and bars:
+            wedge = math.sqrt(1.09) - 0.3
+            path = slump_fidelity.draw_tornado(
+                bars, reference.k, reference.k / reference.a * wedge / 4,
+                os.path.join(self.fig_dir, "dem_fidelity_tornado.png"))
+            text += ["![tornado](figures/" + os.path.basename(path) + ")",
+                     "", "*How far each unstated choice moves k (left) and "
+                     "l_c/d per unit mean adhesion (right), from the "
+                     "reference (black line); bars span the settings of "
+                     "each study, labelled at their ends.*", ""]
+            self.add_k_uncertainty(reference, loaded)
+        groups = slump_fidelity.fig12_groups(
+            slump_fidelity.fig12_rows(self.runs))
+        if groups:
+            path = slump_fidelity.draw_fig12(
+                groups, os.path.join(self.fig_dir, "dem_fidelity_fig12.png"))
+            text += ["**Fig. 12: the 46 d column of series B** "
+                     "(`parameter_files/studies/study_dem_fidelity_fig12.prm`"
+                     ")", "", slump_fidelity.fig12_table(groups), "",
+                     "![Fig. 12](figures/" + os.path.basename(path) + ")",
+                     ""]
+        else:
+            self.missing.append("dem_fidelity_fig12")
+        self.sections.append("\n".join(text))
+
+    def add_k_uncertainty(self, reference, loaded):
+        """k of the reference choices with its parts: the bootstrap over the
+        runs (grid and verdicts), the realisation (spread of the one-seed
+        fits over the square root of their number), the numerics (time step
+        and tolerance: the largest change), and the spread over the
+        physical choices the paper leaves open."""
+        ks = list(reference.per_seed.values())
+        real = statistics.stdev(ks) / math.sqrt(len(ks)) if len(ks) > 1 \
+            else 0.
+        boot = reference.fit["uncertainty"]
+        numerics, physical = 0., []
+        for (study, choice, _), settings in loaded:
+            for st in settings:
+                if not st.k or slump_fidelity.is_reference(st) \
+                        or study == "dem_fidelity_seeds":
+                    continue
+                if study in ("dem_fidelity_time_step",
+                             "dem_fidelity_tolerance"):
+                    numerics = max(numerics, abs(st.k - reference.k))
+                else:
+                    physical.append((st.k, f"{choice}: "
+                                     + slump_fidelity.setting_label(st)))
+        total = math.sqrt(boot ** 2 + real ** 2 + numerics ** 2)
+        note = (f"bootstrap {boot:.3f}, realisation {real:.3f} "
+                f"({len(ks)} seeds), numerics {numerics:.3f}")
+        if physical:
+            lo, hi = min(physical), max(physical)
+            note += (f"; the choices the paper leaves open move it from "
+                     f"{lo[0]:.3f} ({lo[1]}) to {hi[0]:.3f} ({hi[1]})")
+        self.add("k, reference choices, whole uncertainty",
+                 f"{reference.k:.3f} +- {total:.3f}", "0.45", note)
 
     # ------------------------------------------------------------- Fig. 11
     def fig11(self, fit):
@@ -314,6 +425,7 @@ def main(argv):
     fit = r.discrete()
     if fit:
         r.fig11(fit)
+    r.fidelity()
     print(r.write())
     return 0
 
