@@ -60,12 +60,8 @@ STUDIES = (
 FIG12_STUDIES = ("dem_fidelity_fig12",)
 
 
-def num(row, key):
-    try:
-        v = float(row[key])
-        return v if math.isfinite(v) else None
-    except (KeyError, TypeError, ValueError):
-        return None
+# A row's numeric field, None when absent or not finite.
+num = slump_figures._num
 
 
 def value(row, key):
@@ -145,10 +141,13 @@ class Setting:
                     and (num(r, "bond") or 0) > 0]
         self.z_standing = mean_sd(num(r, "Z") for r in standing)
         self.phi_standing = mean_sd(num(r, "phi") for r in standing)
-        self.zc_by_bond = {}
+        self.zc_by_bond, self.zc_release_by_bond = {}, {}
         for r in standing:
-            b = num(r, "bond")
-            self.zc_by_bond.setdefault(b, []).append(num(r, "Zc"))
+            self.zc_by_bond.setdefault(num(r, "bond"), []).append(num(r, "Zc"))
+        for r in self.rows:
+            if (num(r, "bond") or 0) > 0 and num(r, "Zc_release") is not None:
+                self.zc_release_by_bond.setdefault(num(r, "bond"), []).append(
+                    num(r, "Zc_release"))
         self.slump_time = mean_sd(num(r, "wall_time_s") for r in self.rows)
 
     @property
@@ -159,30 +158,20 @@ class Setting:
         ks = list(self.per_seed.values())
         return statistics.stdev(ks) if len(ks) > 1 else None
 
-    def zc_ratio(self):
-        """Mean over the Bond numbers with standing columns of Z_c against
-        the paper's Fig. 12 line (0.75 at Bond 50 to 1.3 at 125), for the
-        Bond numbers >= 40 where the paper's line is meant; None without
-        such runs."""
-        ratios = [statistics.mean(z) / paper_line(PAPER["zc_bond"], b)
-                  for b, z in self.zc_by_bond.items() if b >= 40 and z]
-        return statistics.mean(ratios) if ratios else None
-
     def score(self):
-        """Distance of the micro-structure from the paper's, in units of the
-        paper's stated spread: phi_prepared (0.85 +- 0.03), Z of the
-        standing columns (3-3.5) and Z_c of the standing columns against
-        Fig. 12's line (10 % taken as its unit); root mean square of the
-        available terms."""
+        """Distance of the prepared packing from the paper's, in units of
+        the paper's stated spread: phi_prepared against 0.85 +- 0.03 and Z
+        at the release against 3-3.5 (3.25 +- 0.25); root mean square of
+        the two. Z_c(Bond) is held against the paper's on the 46 d column
+        of Fig. 12 itself (fig12_table): the paper's values at Bond 50-100
+        are those of a column that slumped, which the reduced series cannot
+        stand in for."""
         terms = []
         if self.phi_prepared[0] is not None:
             terms.append((self.phi_prepared[0] - PAPER["phi_prepared"][0])
                          / PAPER["phi_prepared"][1])
-        if self.z_standing[0] is not None:
-            terms.append((self.z_standing[0] - PAPER["Z"][0]) / PAPER["Z"][1])
-        r = self.zc_ratio()
-        if r is not None:
-            terms.append((r - 1.) / 0.1)
+        if self.z_release[0] is not None:
+            terms.append((self.z_release[0] - PAPER["Z"][0]) / PAPER["Z"][1])
         return math.sqrt(sum(t * t for t in terms) / len(terms)) if terms \
             else None
 
@@ -238,14 +227,22 @@ def study_table(settings, mu=0.3):
     lines = ["| setting | k (bootstrap) | k per seed | misclassified | "
              "a = F_adh/(Bond m_p g) | k/a | l_c/d per unit F_adh/(m_p g) "
              "(Eq. 21, mu_s 0.3) | phi_prepared | Z at release | "
-             "Z (standing) | Z_c (standing) at Bond 40/50/60/80 | score |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "Z_c at release, Bond 20/50/80 | Z, phi (standing, end) | "
+             "Z_c (standing, end), Bond 20/50/80 | score |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in settings:
         k = s.k
         seeds = ", ".join(f"{v:.3f}" for v in s.per_seed.values())
-        zc = "/".join(fmt(statistics.mean(s.zc_by_bond[b]), ".2f")
-                      if s.zc_by_bond.get(b) else "-"
-                      for b in (40., 50., 60., 80.))
+        def by_bond(d):
+            bonds = sorted(d)
+            if not bonds:
+                return "-"
+            # the reference grid's 20, 50, 80, or the study's own lowest,
+            # middle and highest Bond
+            pick = (20., 50., 80.) if {20., 50., 80.} <= set(bonds) else \
+                (bonds[0], bonds[len(bonds) // 2], bonds[-1])
+            return "/".join(fmt(statistics.mean(d[b]), ".2f") if d.get(b)
+                            else "-" for b in pick)
         lines.append(
             f"| {setting_label(s)} | "
             + (f"{k:.3f} +- {s.fit['uncertainty']:.3f}" if k else "no fit")
@@ -255,7 +252,9 @@ def study_table(settings, mu=0.3):
             + (f"{k / s.a:.2f}" if k else "-") + " | "
             + (f"{k / s.a * wedge / 4:.3f}" if k else "-") + " | "
             + f"{fmt_pm(s.phi_prepared)} | {fmt_pm(s.z_release, '.2f')} | "
-            + f"{fmt_pm(s.z_standing, '.2f')} | {zc} | {fmt(s.score(), '.1f')} |")
+            + f"{by_bond(s.zc_release_by_bond)} | "
+            + f"{fmt(s.z_standing[0], '.2f')}, {fmt(s.phi_standing[0])} | "
+            + f"{by_bond(s.zc_by_bond)} | {fmt(s.score(), '.1f')} |")
     return "\n".join(lines)
 
 
@@ -311,11 +310,18 @@ def draw_tornado(bars, k_ref, lc_ref, path):
         ax.axvline(paper, color="tab:red", ls="--", lw=1,
                    label="paper (k = 0.45, Bond per mean grain weight)")
         ax.set_xlabel(xlabel, fontsize=8)
+        # log: the normalisation moves k by a factor, the others by per cents
+        ax.set_xscale("log")
     axes[0].set_yticks(range(len(bars)))
     axes[0].set_yticklabels([b["choice"] for b in bars], fontsize=8)
     axes[1].legend(fontsize=7, loc="lower right")
-    fig.suptitle("Reduced series B (10, 16, 22 d): how far each unstated "
-                 "choice moves the boundary", fontsize=9)
+    return save(fig, "Reduced series B (10, 16, 22 d): how far each "
+                "unstated choice moves the boundary", path)
+
+
+def save(fig, title, path):
+    import matplotlib.pyplot as plt
+    fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -324,15 +330,8 @@ def draw_tornado(bars, k_ref, lc_ref, path):
 
 # ---------------------------------------------------------------- Fig. 12
 def fig12_rows(runs):
-    import csv
-    rows = []
-    for study in FIG12_STUDIES:
-        path = os.path.join(runs, study, "results.csv")
-        if os.path.exists(path):
-            with open(path) as f:
-                rows += [r for r in csv.DictReader(f)
-                         if r.get("stable") not in (None, "")]
-    return rows
+    return [r for study in FIG12_STUDIES for r in read_rows(runs, study) or []
+            if r.get("stable") not in (None, "")]
 
 
 def fig12_groups(rows):
@@ -389,12 +388,8 @@ def draw_fig12(groups, path):
     for ax in (a1, a2):
         ax.set_xlabel("$B_{ond}$")
         ax.legend(fontsize=6)
-    fig.suptitle("Fig. 12: the 46 d column of series B (squares: columns "
-                 "that stand)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
+    return save(fig, "Fig. 12: the 46 d column of series B (squares: "
+                "columns that stand)", path)
 
 
 def load_all(runs):

@@ -1,7 +1,13 @@
 #!/usr/bin/python3
-"""slump-report: assemble every study's results into one Markdown page.
+"""slump-report: assemble every study's results into Markdown pages.
 
     slump_report.py [--runs DIR] [--out doc/report.md] [--build-dir build]
+                    [--page all|main|fidelity]
+
+--page fidelity writes only the discrete fidelity page (report_fidelity.md
+beside --out: the fidelity studies' tables, the tornado plot, Fig. 12 of the
+46 d column, k with its whole uncertainty, the bridge from the runs' mean
+adhesion); main only report.md; all (default) both.
 
 Reads the study output directories under --runs (default runs/, written by
 slump_study.py with the parameter_files/study_*.prm files), computes the
@@ -29,6 +35,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # that stands in for B when the full one has not been run.
 DISCRETE = ("dem_series_A", "dem_series_B", "dem_series_C",
             "dem_series_B_small")
+# The page of the discrete fidelity studies, beside report.md.
+FIDELITY_PAGE = "report_fidelity.md"
 
 
 def read_csv(path):
@@ -46,8 +54,10 @@ def read_json(path):
 
 
 class Report:
-    def __init__(self, runs, out, build_dir):
+    def __init__(self, runs, out, build_dir,
+                 title="slump: reproduced results against the paper"):
         self.runs, self.out, self.build = runs, out, build_dir
+        self.title = title
         self.fig_dir = os.path.join(os.path.dirname(out), "figures")
         os.makedirs(self.fig_dir, exist_ok=True)
         self.rows = []      # (quantity, this work, paper, note)
@@ -214,7 +224,7 @@ class Report:
             fac = (math.sqrt(mu * mu + 1) - mu) / 4
             self.add(f"L = n d, n (mu_s = {mu}, Eq. 17, mean F_adh)",
                      f"{j['n']:.2f}", paper_n,
-                     f"{j['n'] * a:.2f} with the runs' Bond read as "
+                     f"{j['n'] / a:.2f} with the runs' Bond read as "
                      "F_adh/(m_p g)")
             self.add(f"l_c/d per Bond (mu_s = {mu}, Eq. 21)",
                      f"{j['lc_over_d_per_bond'] * a:.4f} +- "
@@ -259,18 +269,22 @@ class Report:
         """The fidelity studies: a table per choice, the tornado plot, Fig.
         12 for the 46 d column and k with its whole uncertainty."""
         loaded = slump_fidelity.load_all(self.runs)
-        text = ["## Discrete fidelity: the choices the paper leaves open",
-                "", "Reduced series B (H0 = R0 = 10, 16, 22 d), one choice "
+        text = ["Reduced series B (H0 = R0 = 10, 16, 22 d), one choice "
                 "varied at a time from the reference (range model, cohesion "
                 "range 1 % of d, pair mass of Eq. 11, frictional rain, flat "
                 "bonded floor, h = 2e-4 s, Quad 1.666e-4). a = mean F_adh / "
                 "(Bond m_p g) of the runs (summary.json); k/a and l_c/d per "
                 "unit F_adh/(m_p g) are the slope and Eq. 21 with Bond read "
-                "as the paper's bridge reads it (Eq. 14). Z_c and Z of the "
-                "standing columns at the end; score: the root mean square "
-                "distance of phi_prepared, Z and Z_c(Bond) from the paper's "
-                "0.85 +- 0.03, 3-3.5 and Fig. 12's line, in units of the "
-                "paper's spread (10 % for Z_c).", ""]
+                "as the paper's bridge reads it (Eq. 14). Z and Z_c at "
+                "the release (the prepared cohesive column, walls in "
+                "place) and at the end of the standing columns; score: the "
+                "root mean square distance of phi_prepared and Z at the "
+                "release from the paper's 0.85 +- 0.03 and 3-3.5, in units "
+                "of the paper's spread (Z_c(Bond) is held against the "
+                "paper's on the 46 d column of Fig. 12, below). The "
+                "reference runs (seeds 1 and 2) are those of the "
+                "realisation study, the same runs bit for bit as the other "
+                "studies would make.", ""]
         reference = None
         for (study, choice, _), settings in loaded:
             if not settings:
@@ -292,6 +306,7 @@ class Report:
                      "reference (black line); bars span the settings of "
                      "each study, labelled at their ends.*", ""]
             self.add_k_uncertainty(reference, loaded)
+            self.add_bridge(reference, "reference choices")
         groups = slump_fidelity.fig12_groups(
             slump_fidelity.fig12_rows(self.runs))
         if groups:
@@ -305,6 +320,43 @@ class Report:
         else:
             self.missing.append("dem_fidelity_fig12")
         self.sections.append("\n".join(text))
+
+    def add_bridge(self, setting, name):
+        """The bridge (Eqs. 15-17, 21) and Rumpf-Richefeu (Eqs. 18-22) of a
+        setting from the mean adhesion its runs used: the bridge reads Bond
+        as F_adh / (m_p g), the runs' mean force is a Bond m_p g, so the
+        slope per unit of the bridge's Bond is k/a; Rumpf-Richefeu from the
+        phi and Z_c of its standing columns at each Bond number, as H_c/d
+        per Bond of the runs (the theory's per unit F_adh/(m_p g) times
+        a)."""
+        a, k = setting.a, setting.k
+        self.add(f"{name}: a = <F_adh>/(Bond m_p g)", f"{a:.4f}",
+                 "1 (Bond read as F_adh/(m_p g), Eq. 14)",
+                 "summary.json adhesion_per_bond" if setting.a_stated
+                 else "assumed (runs without adhesion_per_bond)")
+        for mu, paper_n in ((0.3, "9"), (0.5, "11")):
+            j = self.theory(k=k / a, bridge_mu=mu)
+            self.add(f"{name}: L = n d (mu_s = {mu}, Eq. 17, from k/a = "
+                     f"{k / a:.3f})", f"n = {j['n']:.2f}", paper_n,
+                     f"n = {j['n'] / a:.1f} if the runs' Bond were "
+                     "F_adh/(m_p g)")
+            self.add(f"{name}: l_c/d per Bond (mu_s = {mu}, Eq. 21)",
+                     f"{j['lc_over_d_per_bond'] * a:.4f} +- "
+                     f"{setting.fit['uncertainty'] * (math.sqrt(mu * mu + 1) - mu) / 4:.4f}",
+                     "0.087 +- 0.005" if mu == 0.3 else "",
+                     f"{j['lc_over_d_per_bond']:.4f} per unit F_adh/(m_p g)")
+        phi = setting.phi_standing[0]
+        for b in sorted(setting.zc_by_bond):
+            zc = statistics.mean(setting.zc_by_bond[b])
+            if b < 20 or phi is None:
+                continue
+            j = self.theory(bridge_mu=0.3, phi=phi, Zc=zc, bond=b * a)
+            self.add(f"{name}: Rumpf-Richefeu at Bond {b:g} (standing, "
+                     "end; mu 0.3, Eq. 20)",
+                     f"phi {phi:.3f}, Z_c {zc:.2f} -> H_c/d = "
+                     f"{j['rumpf_Hc_over_d_per_bond'] * a:.3f} Bond",
+                     "0.426 Bond (phi 0.82, Z_c 1.3, Bond per m_p g)",
+                     f"fitted k = {k:.3f}")
 
     def add_k_uncertainty(self, reference, loaded):
         """k of the reference choices with its parts: the bootstrap over the
@@ -387,7 +439,7 @@ class Report:
                              "runs on one map*\n")
 
     def write(self):
-        lines = ["# slump: reproduced results against the paper", "",
+        lines = [f"# {self.title}", "",
                  "Generated by `scripts/slump_report.py` from the study "
                  "outputs in `runs/` (see README for the commands).", "",
                  "| quantity | this work | paper / theory | note |",
@@ -410,7 +462,7 @@ def main(argv):
         return 0
     opts = dict(runs=os.path.join(ROOT, "runs"),
                 out=os.path.join(ROOT, "doc", "report.md"),
-                build_dir=os.path.join(ROOT, "build"))
+                build_dir=os.path.join(ROOT, "build"), page="all")
     i = 0
     while i < len(argv):
         key = argv[i].lstrip("-").replace("-", "_")
@@ -418,15 +470,32 @@ def main(argv):
             print(f"slump-report: error: bad option {argv[i]} (see --help)",
                   file=sys.stderr)
             return 2
-        opts[key] = os.path.abspath(argv[i + 1])
+        opts[key] = argv[i + 1] if key == "page" \
+            else os.path.abspath(argv[i + 1])
         i += 2
-    r = Report(opts["runs"], opts["out"], opts["build_dir"])
-    r.continuum()
-    fit = r.discrete()
-    if fit:
-        r.fig11(fit)
-    r.fidelity()
-    print(r.write())
+    if opts["page"] not in ("all", "main", "fidelity"):
+        print(f"slump-report: error: --page {opts['page']}: must be all, "
+              "main or fidelity", file=sys.stderr)
+        return 2
+    fidelity_out = os.path.join(os.path.dirname(opts["out"]),
+                                FIDELITY_PAGE)
+    if opts["page"] in ("all", "main"):
+        r = Report(opts["runs"], opts["out"], opts["build_dir"])
+        r.continuum()
+        fit = r.discrete()
+        if fit:
+            r.fig11(fit)
+        r.sections.append(f"The discrete fidelity studies (the choices the "
+                          f"paper leaves open, the tornado plot, Fig. 12 of "
+                          f"the 46 d column, k with its whole uncertainty): "
+                          f"[{FIDELITY_PAGE}]({FIDELITY_PAGE}).\n")
+        print(r.write())
+    if opts["page"] in ("all", "fidelity"):
+        f = Report(opts["runs"], fidelity_out, opts["build_dir"],
+                   title="slump: discrete fidelity, the choices the paper "
+                   "leaves open")
+        f.fidelity()
+        print(f.write())
     return 0
 
 
