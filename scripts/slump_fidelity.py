@@ -80,6 +80,8 @@ def value(row, key):
 def label(key, v):
     if key == "cohesion_range":
         return f"range {v:g} m ({100 * v / 0.005:.2g} % of d)"
+    if key == "bond_model":
+        return f"{v} bonds"
     if key == "floor_bonds":
         return "floor bonds" if v else "no floor bonds"
     if key == "Time/Time step":
