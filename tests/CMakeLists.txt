@@ -1,10 +1,9 @@
 # ctest suite. Labels: unit (pure functions), verification (exact solutions,
 # convergence orders), validation (the paper's results at reduced size).
-#
-# slump_add_prm_test(NAME <name> EXE <target> PRM <file> [LABELS ...]
-#                    [CHECK <python script> [args]] [WILL_FAIL] [REGEX ...])
-# runs an executable on a .prm file in its own output directory; a CHECK
-# script (tests/check_*.py) then asserts the physical numbers of the run.
+# Each module's tests are in tests/<module>/: executables run on .prm files
+# in their own output directories under SLUMP_TEST_OUTPUT, and check scripts
+# (python) assert the physical numbers of the runs; bad input goes through
+# tests/expect_failure.py.
 set(SLUMP_TEST_OUTPUT ${CMAKE_BINARY_DIR}/test_output)
 file(MAKE_DIRECTORY ${SLUMP_TEST_OUTPUT})
 
@@ -16,11 +15,27 @@ if(TARGET slump_fem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
 
-# The study driver (scripts/slump_study.py) on a stand-in solver with a known
-# boundary: grid, resume, bisection to tolerance, boundary fit.
-add_test(NAME study.driver
-  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_driver.py)
-set_tests_properties(study.driver PROPERTIES LABELS unit)
+# The study driver (scripts/slump_study.py, on Dask) with a stand-in solver
+# (tests/scripts/fake_solver.py, known boundary H0/d = 0.45 Bond), each on a
+# local cluster of 2 workers:
+#   study.driver      grid, resume, bisection to tolerance, derived entries,
+#                     2-core cases one at a time, boundary fit
+#   study.reuse       a case is reused only for the same expanded input and
+#                     executable (base, include, executable, summary edited)
+#   study.safety      --validate refuses a study, a second invocation is
+#                     refused, unknown Executable, failures reported, no Dask,
+#                     --help examples exist
+#   study.interrupt   Ctrl-C stops the study (checkpoints, exit 4), a rerun
+#                     resumes; an edited study does not resume
+# and on a real dask-scheduler with two dask-workers on 127.0.0.1:
+#   study.cluster_faults  a killed worker's case re-run once, Ctrl-C cancels
+#                     the queued cases, 2-core cases refused on 1-core workers
+foreach(name driver reuse safety interrupt cluster_faults)
+  add_test(NAME study.${name}
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_${name}.py)
+  set_tests_properties(study.${name} PROPERTIES LABELS unit PROCESSORS 2
+    TIMEOUT 600)
+endforeach()
 
 # A two-run continuum study through the driver (stable and collapsing
 # columns at reduced resolution, their verdicts and the Fig. 6 plot).
@@ -29,7 +44,30 @@ if(TARGET slump-fem)
     COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_fem_study_small.py
       ${CMAKE_BINARY_DIR}
     WORKING_DIRECTORY ${SLUMP_TEST_OUTPUT})
-  set_tests_properties(study.fem_small PROPERTIES LABELS validation PROCESSORS 2)
+  set_tests_properties(study.fem_small PROPERTIES LABELS validation PROCESSORS 2
+    FIXTURES_SETUP study_fem_small)
+endif()
+
+# --help of the study driver: the example study's entries are slump-dem's
+# parameters, the example and the --dry-run commands run.
+if(TARGET slump-dem)
+  add_test(NAME study.help
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_help.py
+      ${CMAKE_BINARY_DIR})
+  set_tests_properties(study.help PROPERTIES LABELS unit)
+endif()
+
+# The continuum study of study.fem_small and the discrete one of
+# dem_study_tiny again, through a dask-scheduler with two dask-workers on
+# 127.0.0.1: every figure equal to the local run's.
+if(TARGET slump-fem AND TARGET slump-dem)
+  add_test(NAME study.cluster
+    COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_cluster.py
+      ${CMAKE_BINARY_DIR} ${SLUMP_TEST_OUTPUT}/fem_study_small
+      ${SLUMP_TEST_OUTPUT}/dem/study_tiny
+    WORKING_DIRECTORY ${SLUMP_TEST_OUTPUT})
+  set_tests_properties(study.cluster PROPERTIES LABELS validation PROCESSORS 2
+    TIMEOUT 1200 FIXTURES_REQUIRED "study_fem_small;dem_study_tiny")
 endif()
 
 # A small version of each continuum study (2 runs each, 6 for the friction

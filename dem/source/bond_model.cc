@@ -1,6 +1,9 @@
 #include <slump/common/discrete_bridge.h>
 
 #include <slump/dem/bond_model.h>
+#include <slump/dem/contact_graph.h>
+#include <slump/dem/contact_set.h>
+#include <slump/dem/disks.h>
 
 #include <cmath>
 #include <numeric>
@@ -88,25 +91,26 @@ namespace slump::dem
            * gravity;
   }
 
-  unsigned break_saturated_bonds(const ContactSet     &c,
-                                 const SlotVelocities &v,
-                                 const double          theta_h,
-                                 const double          range,
-                                 ContactGraph         &g)
+  unsigned break_saturated_bonds(ContactSet                  &c,
+                                 const std::vector<BodySlot> &v,
+                                 const double                 theta_h,
+                                 const double                 range,
+                                 ContactGraph                &g)
   {
     unsigned broken = 0;
     for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.cohesion[k] > 0. && c.r_n[k] + c.cohesion[k] <= 0.)
+      if (c.cohesion(k) > 0. && c.r_n(k) + c.cohesion(k) <= 0.)
       {
-        const BodySlot &a = v[c.i(k)], &b = v[c.j(k)];
-        const double    u_n = (b.vx - a.vx) * c.nx[k] + (b.vy - a.vy) * c.ny[k];
-        if (c.gap[k] + theta_h * u_n <= range)
+        const std::uint32_t p = c.pair(k);
+        const BodySlot     &a = v[c.i(k)], &b = v[c.j(k)];
+        const double u_n = (b.vx - a.vx) * c.nx(k) + (b.vy - a.vy) * c.ny(k);
+        if (g.gap[p] + theta_h * u_n <= range)
           continue; // at the threshold, but not opening
 
-        const std::uint32_t p = c.pair[k];
-        g.cohesive[p]         = bond_state::none;
-        g.r_n[p]              = 0.;
-        g.r_t[p]              = 0.;
+        g.cohesive[p] = bond_state::none;
+        g.r_n[p]      = 0.;
+        g.r_t[p]      = 0.;
+        c.reset_impulses(k);
         ++broken;
       }
     return broken;

@@ -49,6 +49,13 @@ namespace slump::dem
     }
   } // namespace
 
+  void set_floor_bonds(System &s, const bool floor_bonds)
+  {
+    for (auto &w : s.walls)
+      if (w.name == "floor" || w.name == "floor grain")
+        w.cohesive = floor_bonds;
+  }
+
   System make_rain_box(const RainBoxParameters &p, Rng &rng)
   {
     p.check();
@@ -62,9 +69,7 @@ namespace slump::dem
     }
     if (p.rough_floor)
       add_floor_grains(s, p, rng);
-    for (auto &w : s.walls)
-      if (w.name == "floor" || w.name == "floor grain")
-        w.cohesive = p.floor_bonds;
+    set_floor_bonds(s, p.floor_bonds);
     // Lattice of sites of size 1.1 d_max; each disk goes to a random free
     // site (random order of the sites) with a jitter that keeps it inside
     // its site, so no two disks overlap.

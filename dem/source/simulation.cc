@@ -57,8 +57,8 @@ namespace slump::dem
           (*v)[kept++] = (*v)[k];
       v->resize(kept);
     }
-    contact_graph = ContactGraph(); // indices changed: no warm start
-    contact_set.clear();
+    contact_graph  = ContactGraph(); // indices changed: no warm start
+    contact_set    = ContactSet();
     rebuild_needed = true;
   }
 
@@ -73,11 +73,6 @@ namespace slump::dem
       step();
   }
 
-  // Cohesion is switched on at the start of the first step that ends after
-  // the cohesion start time. With "existing contacts only", the pairs whose
-  // gap is then within the cohesion range are marked and no other pair ever
-  // becomes cohesive; a marked pair that opens beyond the range loses its
-  // cohesion for good.
   AdhesionRule Simulation::adhesion_rule() const
   {
     return {prm.law.bond,
@@ -94,6 +89,11 @@ namespace slump::dem
             rebuild_alert};
   }
 
+  // Cohesion is switched on at the start of the first step that ends after
+  // the cohesion start time. With "existing contacts only", the pairs whose
+  // gap is then within the cohesion range are marked and no other pair ever
+  // becomes cohesive; a marked pair that opens beyond the range loses its
+  // cohesion for good.
   void Simulation::switch_cohesion_on()
   {
     cohesion_on = true;
@@ -103,7 +103,9 @@ namespace slump::dem
                           sys.walls,
                           prm.rough_distance * rmax,
                           adhesion_rule(),
-                          !prm.law.cohesion_existing_only);
+                          !prm.law.cohesion_existing_only,
+                          prm.alert_distance * rmax,
+                          prm.solver.partition);
     rebuild_needed      = false;
     steps_since_rebuild = 0;
     x_rebuild           = sys.disks.x;
@@ -158,7 +160,9 @@ namespace slump::dem
                             sys.walls,
                             rough,
                             adhesion_rule(),
-                            cohesion_on && !prm.law.cohesion_existing_only);
+                            cohesion_on && !prm.law.cohesion_existing_only,
+                            alert,
+                            prm.solver.partition);
       rebuild_needed      = false;
       steps_since_rebuild = 0;
       x_rebuild           = sys.disks.x;
@@ -202,8 +206,9 @@ namespace slump::dem
   }
 
   // The step's problem at the middle configuration q_m = q + (1 - theta) h v:
-  // for each rough pair the gap and normal, the law's offsets, the warm
-  // start; then the slot velocities v_free + M^-1 H r0.
+  // for each rough pair the gap and normal (ContactGraph::fine_test), the
+  // law's offsets, the warm start; then the slot velocities
+  // v_free + M^-1 H r0.
   void Simulation::assemble()
   {
     const double h = prm.time_step, th = prm.theta, s = (1. - th) * h;
@@ -213,16 +218,17 @@ namespace slump::dem
     const bool   restitution = law.normal_law == NormalLaw::restitution;
     const bool   shifted
       = law.friction_threshold == FrictionThreshold::shifted_cone;
-    const std::size_t n = d.size();
-    // No pair farther apart than this enters the problem.
-    const double   reach_margin = std::max(alert, law.cohesion_range);
-    const BondRule bonds        = bond_rule();
+    const std::size_t n     = d.size();
+    const BondRule    bonds = bond_rule();
 
     auto &g = contact_graph;
-    contact_set.clear();
-    contact_set.shifted_cone = shifted;
-    slots.resize(n);
-    slot_levers.resize(n);
+    // The disks' slots, then the three idle slots of the packed blocks
+    // (contact_set.h), then one per wall contact.
+    const std::uint32_t idle[3]
+      = {std::uint32_t(n), std::uint32_t(n + 1), std::uint32_t(n + 2)};
+    contact_set.clear(shifted, idle, g.identity);
+    slots.assign(n + 3, BodySlot{0., 0., 0., 0.});
+    slot_levers.assign(n + 3, BodyLever{0., 0.});
     for (std::size_t k = 0; k < n; ++k)
     {
       slots[g.slot_of[k]]
@@ -230,61 +236,31 @@ namespace slump::dem
       slot_levers[g.slot_of[k]] = {d.radius[k], d.radius[k] * d.inv_inertia[k]};
     }
 
+    g.fine_test(d, sys.walls, s);
     for (const Segment &seg : g.segments)
     {
-      const unsigned first = unsigned(contact_set.size());
+      contact_set.begin_segment(seg.block, seg.colour);
       for (unsigned p = seg.begin; p < seg.end; ++p)
       {
         const std::uint32_t a = g.a[p], b = g.b[p];
-        const double  xa = d.x[a] + s * d.vx[a], ya = d.y[a] + s * d.vy[a];
-        double        gap, nx, ny, un0; // un0: approach velocity u_n^-
-        std::uint32_t slot_i, slot_j;
-        double        mu;
+        const double        gap = g.gap[p], un0 = g.un0[p];
+        std::uint32_t       slot_i = g.slot_of[a], slot_j = 0;
+        double              mu = law.friction;
         if (g.wall[p])
         {
-          const Wall &w = sys.walls[b];
-          if (!w.active)
+          if (!sys.walls[b].active)
           {
             g.r_n[p] = g.r_t[p] = 0.;
             continue;
           }
-          // The wall at the middle of the step, seen from the disk.
-          const WallGap wg
-            = wall_gap(w, xa - s * w.vx, ya - s * w.vy, d.radius[a]);
-          gap    = wg.gap;
-          nx     = wg.nx;
-          ny     = wg.ny;
-          un0    = (d.vx[a] - w.vx) * nx + (d.vy[a] - w.vy) * ny;
           slot_i = std::uint32_t(slots.size()); // the wall's own slot
           slot_j = g.slot_of[a];
           // A glued grain rubs like a grain.
-          mu = w.kind == Wall::Kind::disk ? law.friction : law.wall_friction;
+          mu = sys.walls[b].kind == Wall::Kind::disk ? law.friction
+                                                     : law.wall_friction;
         }
         else
-        {
-          const double xb = d.x[b] + s * d.vx[b], yb = d.y[b] + s * d.vy[b];
-          const double dx = xb - xa, dy = yb - ya;
-          const double d2 = dx * dx + dy * dy;
-          // Most rough pairs are open: reject them before the square root.
-          const double reach = d.radius[a] + d.radius[b] + reach_margin;
-          if (d2 > reach * reach)
-          {
-            if (cohesion_on) // far beyond the range: a bond breaks
-              bonds.acts(std::numeric_limits<double>::infinity(),
-                         g.cohesive[p]);
-            g.r_n[p] = g.r_t[p] = 0.;
-            continue;
-          }
-          const double dist = std::sqrt(d2);
-          gap               = dist - d.radius[a] - d.radius[b];
-          const double inv  = dist > 0. ? 1. / dist : 0.;
-          nx                = dist > 0. ? dx * inv : 1.;
-          ny                = dy * inv;
-          un0    = (d.vx[b] - d.vx[a]) * nx + (d.vy[b] - d.vy[a]) * ny;
-          slot_i = g.slot_of[a];
           slot_j = g.slot_of[b];
-          mu     = law.friction;
-        }
         // Cohesion: on, a wall that bonds, and the bond model's rule.
         const bool cohesive = cohesion_on
                               && (!g.wall[p] || sys.walls[b].cohesive)
@@ -316,24 +292,20 @@ namespace slump::dem
         contact_set.push_back(slot_i,
                               slot_j,
                               p,
-                              nx,
-                              ny,
-                              g.wnn[p],
-                              g.wtt[p],
+                              g.nx[p],
+                              g.ny[p],
                               g.inv_wnn[p],
                               g.inv_wtt[p],
                               c_n,
                               coh,
                               mu,
-                              gap,
                               g.r_n[p],
-                              g.r_t[p]);
+                              g.r_t[p],
+                              slot_levers[slot_i],
+                              slot_levers[slot_j]);
       }
-      const unsigned last = unsigned(contact_set.size());
-      if (last > first)
-        contact_set.segments.push_back({seg.block, seg.colour, first, last});
+      contact_set.end_segment();
     }
-    contact_set.copy_body_constants(slot_levers);
     NsgsSolver::apply_impulses(contact_set, slots);
   }
 
@@ -376,20 +348,25 @@ namespace slump::dem
       w.qx += h * w.vx;
       w.qy += h * w.vy;
     }
-    const auto &c = contact_set;
+    const auto  &c         = contact_set;
+    const double cone      = c.shifted_cone ? 1. : 0.;
+    unsigned     counts[4] = {0, 0, 0, 0};
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      contact_graph.r_n[c.pair[k]] = c.r_n[k];
-      contact_graph.r_t[c.pair[k]] = c.r_t[k];
-      diagnostics.compressive += c.r_n[k] > 0.;
-      diagnostics.tensile += c.r_n[k] < 0.;
-      diagnostics.cohesive += c.cohesion[k] > 0.;
-      const double s
-        = c.mu[k]
-          * std::max(c.r_n[k] + (c.shifted_cone ? c.cohesion[k] : 0.), 0.);
-      diagnostics.sliding += s > 0. && std::abs(c.r_t[k]) >= s * (1. - 1e-12);
+      const double r_n = c.r_n(k), r_t = c.r_t(k), coh = c.cohesion(k);
+      contact_graph.r_n[c.pair(k)] = r_n;
+      contact_graph.r_t[c.pair(k)] = r_t;
+      const double s               = c.mu(k) * std::max(r_n + cone * coh, 0.);
+      counts[0] += r_n > 0.;
+      counts[1] += r_n < 0.;
+      counts[2] += coh > 0.;
+      counts[3] += (s > 0.) & (std::abs(r_t) >= s * (1. - 1e-12));
     }
-    diagnostics.contacts = unsigned(c.size());
+    diagnostics.compressive = counts[0];
+    diagnostics.tensile     = counts[1];
+    diagnostics.cohesive    = counts[2];
+    diagnostics.sliding     = counts[3];
+    diagnostics.contacts    = unsigned(c.size());
     ++n_steps;
     current_time += h;
     diagnostics.step = n_steps;
@@ -404,22 +381,22 @@ namespace slump::dem
     const double              h = prm.time_step;
     for (std::size_t k = 0; k < c.size(); ++k)
     {
-      if (c.r_n[k] == 0. && c.r_t[k] == 0.)
+      if (c.r_n(k) == 0. && c.r_t(k) == 0.)
         continue;
-      const std::uint32_t p = c.pair[k];
+      const std::uint32_t p = c.pair(k);
       ContactForce        f;
       // Disk-disk: the normal points from a to b; wall: to the disk a.
       const bool wall    = contact_graph.wall[p];
       f.disk             = wall ? contact_graph.a[p] : contact_graph.b[p];
       f.other            = wall ? -1 - std::int64_t(contact_graph.b[p])
                                 : std::int64_t(contact_graph.a[p]);
-      f.nx               = c.nx[k];
-      f.ny               = c.ny[k];
+      f.nx               = c.nx(k);
+      f.ny               = c.ny(k);
       f.cx               = d.x[f.disk] - d.radius[f.disk] * f.nx;
       f.cy               = d.y[f.disk] - d.radius[f.disk] * f.ny;
-      f.normal_force     = c.r_n[k] / h;
-      f.tangential_force = c.r_t[k] / h;
-      f.cohesive         = c.cohesion[k] > 0.;
+      f.normal_force     = c.r_n(k) / h;
+      f.tangential_force = c.r_t(k) / h;
+      f.cohesive         = c.cohesion(k) > 0.;
       out.push_back(f);
     }
     return out;
@@ -430,9 +407,9 @@ namespace slump::dem
     std::vector<unsigned> count(sys.disks.size(), 0);
     const auto           &c = contact_set;
     for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.cohesion[k] > 0. && c.r_n[k] < 0.)
+      if (c.cohesion(k) > 0. && c.r_n(k) < 0.)
       {
-        const std::uint32_t p = c.pair[k];
+        const std::uint32_t p = c.pair(k);
         ++count[contact_graph.a[p]];
         if (!contact_graph.wall[p])
           ++count[contact_graph.b[p]];
@@ -445,9 +422,9 @@ namespace slump::dem
     std::vector<unsigned> count(sys.disks.size(), 0);
     const auto           &c = contact_set;
     for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.r_n[k] != 0.)
+      if (c.r_n(k) != 0.)
       {
-        const std::uint32_t p = c.pair[k];
+        const std::uint32_t p = c.pair(k);
         ++count[contact_graph.a[p]];
         if (!contact_graph.wall[p])
           ++count[contact_graph.b[p]];

@@ -286,8 +286,8 @@ TEST(DemVerification, StackedDisksFloorImpulseEqualsWeight)
   const auto &c             = sim.contacts();
   double      floor_impulse = 0.;
   for (std::size_t k = 0; k < c.size(); ++k)
-    if (sim.graph().wall[c.pair[k]])
-      floor_impulse += c.r_n[k];
+    if (sim.graph().wall[c.pair(k)])
+      floor_impulse += c.r_n(k);
   const double weight_h = sim.system().disks.total_mass() * g * h;
   EXPECT_NEAR(floor_impulse, weight_h, 1e-9 * weight_h);
   // And the column is at rest.
@@ -325,8 +325,8 @@ TEST(DemVerification, TwoDiskCollisionConservesMomentum)
     {
       collided      = true;
       const auto &c = sim.contacts();
-      un_before     = vx0 * c.nx[0] + vy0 * c.ny[0];
-      un_after = (d.vx[1] - d.vx[0]) * c.nx[0] + (d.vy[1] - d.vy[0]) * c.ny[0];
+      un_before     = vx0 * c.nx(0) + vy0 * c.ny(0);
+      un_after = (d.vx[1] - d.vx[0]) * c.nx(0) + (d.vy[1] - d.vy[0]) * c.ny(0);
     }
   }
   ASSERT_TRUE(collided);
@@ -367,35 +367,84 @@ namespace
            && eq(a.graph().r_n, b.graph().r_n);
   }
 
-  SimulationParameters cohesive_parameters()
+  SimulationParameters cohesive_parameters(const BondModel model
+                                           = BondModel::range)
   {
     SimulationParameters p;
-    p.law.normal_law             = NormalLaw::restitution;
-    p.law.bond                   = 20.;
+    // The force-threshold variant under the inelastic law, which keeps a
+    // broken bond's contact in the problem while its gap is within the
+    // alert distance (so a stale tensile warm start would show).
+    p.law.normal_law = model == BondModel::range ? NormalLaw::restitution
+                                                 : NormalLaw::inelastic;
+    p.law.bond       = 20.;
     p.law.cohesion_start_time    = 0.04;
-    p.law.cohesion_existing_only = true;
+    p.law.bond_model             = model;
+    p.law.cohesion_existing_only = model == BondModel::range;
     p.seed                       = 11;
     return p;
   }
 } // namespace
 
-// Determinism: the same seed gives bit-identical runs; two threads give the
-// same bits as one (the blocks share no disk and are summed in order).
+// Determinism: the same seed gives bit-identical runs; two threads and the
+// fastest kernel here give the same bits as the scalar kernel on one thread
+// (the blocks share no disk and are summed in order; the kernels do the
+// same arithmetic in the same order). Both bond models: the force-threshold
+// bonds form on contact (not only the existing ones) so that bonds break
+// during the run, and a broken bond's impulses are dropped in every kernel.
 TEST(DemVerification, DeterministicAndThreadIndependent)
 {
-  auto       p = cohesive_parameters();
-  Simulation a(small_rain(3), p), b(small_rain(3), p);
-  p.solver.threads = 2;
-  Simulation c(small_rain(3), p);
-  for (int k = 0; k < 400; ++k)
+  for (const auto model : {BondModel::range, BondModel::force_threshold})
   {
-    a.step();
-    b.step();
-    c.step();
+    auto p           = cohesive_parameters(model);
+    p.solver.threads = 1;
+    p.solver.kernel  = Kernel::scalar;
+    Simulation a(small_rain(3), p), b(small_rain(3), p);
+    p.solver.threads = 2;
+    p.solver.kernel  = available_kernels().front();
+    Simulation c(small_rain(3), p);
+    unsigned   broken = 0;
+    for (int k = 0; k < 400; ++k)
+    {
+      a.step();
+      b.step();
+      c.step();
+      broken += a.last_step().bonds_broken;
+    }
+    EXPECT_TRUE(same_state(a, b)) << bond_model_name(model);
+    EXPECT_TRUE(same_state(a, c)) << bond_model_name(model);
+    EXPECT_GT(a.last_step().contacts, 100u);
+    if (model == BondModel::force_threshold)
+      EXPECT_GT(broken, 0u);
   }
-  EXPECT_TRUE(same_state(a, b));
-  EXPECT_TRUE(same_state(a, c));
-  EXPECT_GT(a.last_step().contacts, 100u);
+}
+
+// The contacts of a step are assembled in place of the last step's as long
+// as they are the same pairs in the same order (ContactSet::clear); a run
+// restarted from its checkpoint at every step assembles every step anew,
+// and gives the bits of the uninterrupted run. Both bond models (a broken
+// force-threshold bond drops its impulses in its lane as in the graph).
+TEST(DemVerification, ContactsReusedFromStepToStepAsAssembledAnew)
+{
+  for (const auto model : {BondModel::range, BondModel::force_threshold})
+  {
+    const auto p    = cohesive_parameters(model);
+    const auto file = std::string(::testing::TempDir()) + "dem_every_step.bin";
+    Simulation full(small_rain(3), p), restarted(small_rain(3), p);
+    unsigned   broken = 0;
+    for (int k = 0; k < 400; ++k)
+    {
+      full.step();
+      restarted.write_checkpoint(file);
+      restarted.read_checkpoint(file); // the same state, the contacts anew
+      restarted.step();
+      broken += full.last_step().bonds_broken;
+      ASSERT_TRUE(same_state(full, restarted))
+        << bond_model_name(model) << ", step " << k;
+    }
+    EXPECT_GT(full.last_step().contacts, 100u);
+    if (model == BondModel::force_threshold)
+      EXPECT_GT(broken, 0u);
+  }
 }
 
 // Restart: a run checkpointed at step 250 and continued from the file

@@ -39,15 +39,17 @@
 //                    mean diameter d (Eq. 14, the normalisation of the
 //                    bridge Eqs. 15-22), the same for every pair.
 
-#include <slump/dem/contact_graph.h>
-#include <slump/dem/disks.h>
-#include <slump/dem/nsgs.h>
-
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace slump::dem
 {
+  struct Disks;
+  struct BodySlot;
+  class ContactGraph;
+  class ContactSet;
+
   enum class BondModel
   {
     range,
@@ -157,12 +159,14 @@ namespace slump::dem
 
   /// The force-threshold breaking rule, after the solve: every cohesive
   /// contact whose normal impulse reached -F_adh h (r~_n = r_n + F_adh h at
-  /// its bound 0: the tension needed to hold it would exceed F_adh) loses
-  /// its bond for good, and its tensile warm start is dropped. Returns the
-  /// number of bonds broken.
-  unsigned break_saturated_bonds(const ContactSet     &contacts,
-                                 const SlotVelocities &velocities,
-                                 double                theta_h,
-                                 double                range,
-                                 ContactGraph         &graph);
+  /// its bound 0: the tension needed to hold it would exceed F_adh) and
+  /// that opens beyond the range by the end of the step (its mid-step gap
+  /// from ContactGraph::fine_test, the velocities of its body slots) loses
+  /// its bond for good, and its tensile warm start is dropped, in the graph
+  /// and in its packed lane. Returns the number of bonds broken.
+  unsigned break_saturated_bonds(ContactSet                  &contacts,
+                                 const std::vector<BodySlot> &velocities,
+                                 double                       theta_h,
+                                 double                       range,
+                                 ContactGraph                &graph);
 } // namespace slump::dem

@@ -39,4 +39,10 @@ namespace slump::dem
   /// The walls are named "floor", "left", "right" (indices 0, 1, 2), then
   /// the glued grains of a rough floor, "floor grain".
   System make_rain_box(const RainBoxParameters &p, Rng &rng);
+
+  /// Whether grains bond to the floor ("floor" and every "floor grain"):
+  /// Rain box/Floor bonds. The prepared column of a file is the same for
+  /// either (the preparation is cohesionless), so the flag is set again on
+  /// the walls read from it.
+  void set_floor_bonds(System &system, bool floor_bonds);
 } // namespace slump::dem
