@@ -261,10 +261,13 @@ def study_table(settings, mu=0.3):
 
 
 # ---------------------------------------------------------------- tornado
-def tornado_bars(all_settings, mu=0.3):
+def tornado_bars(all_settings, a_ref, mu=0.3):
     """One bar per choice: (choice, k_lo, k_hi, labels of the extremes,
-    lc_lo, lc_hi), k relative to the study's own reference setting; the
-    realisation bar is the range of the per-seed fits."""
+    lc_lo, lc_hi). k is expressed in the reference's Bond number (Eq. 11's
+    pair mass: k / a * a_ref), so that a normalisation shows what it
+    changes beyond the factor its convention puts on Bond; l_c/d is per
+    unit F_adh/(m_p g), free of the convention. The realisation bar is the
+    range of the per-seed fits."""
     wedge = math.sqrt(mu * mu + 1) - mu
     bars = []
     for (study, choice, _), settings in all_settings:
@@ -279,9 +282,10 @@ def tornado_bars(all_settings, mu=0.3):
             items = [(setting_label(s), s.k, s.a) for s in settings if s.k]
         if len(items) < 2:
             continue
+        items = [(name, k / a * a_ref, a) for name, k, a in items]
         lo = min(items, key=lambda t: t[1])
         hi = max(items, key=lambda t: t[1])
-        lcs = [k / a * wedge / 4 for _, k, a in items]
+        lcs = [k / a_ref * wedge / 4 for _, k, _ in items]
         bars.append(dict(choice=choice, k_lo=lo[1], k_hi=hi[1],
                          lo_label=lo[0], hi_label=hi[0],
                          lc_lo=min(lcs), lc_hi=max(lcs)))
@@ -292,11 +296,12 @@ def draw_tornado(bars, k_ref, lc_ref, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 0.55 * len(bars) + 1.8),
-                             sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 0.55 * len(bars) + 1.8),
+                             sharey=True,
+                             gridspec_kw=dict(width_ratios=(1.6, 1)))
     for ax, lo, hi, ref, paper, xlabel in (
             (axes[0], "k_lo", "k_hi", k_ref, PAPER["k"],
-             "boundary slope k ($H_c/d = k\\,B_{ond}$)"),
+             "boundary slope k ($H_c/d = k\\,B_{ond}$, $B_{ond}$ of Eq. 11)"),
             (axes[1], "lc_lo", "lc_hi", lc_ref,
              PAPER["k"] * (math.sqrt(1.09) - 0.3) / 4,
              "$\\ell_c/d$ per unit $F_{adh}/(m_p g)$ (Eq. 21, $\\mu_s$ 0.3)")):
@@ -310,10 +315,13 @@ def draw_tornado(bars, k_ref, lc_ref, path):
                         va="center", fontsize=6)
         ax.axvline(ref, color="k", lw=1, label="reference choices")
         ax.axvline(paper, color="tab:red", ls="--", lw=1,
-                   label="paper (k = 0.45, Bond per mean grain weight)")
+                   label="paper (k = 0.45; Eq. 21: 0.087 per Bond)")
         ax.set_xlabel(xlabel, fontsize=8)
-        # log: the normalisation moves k by a factor, the others by per cents
+        # log: the choices move k by factors (the range by 4)
         ax.set_xscale("log")
+        if ax is axes[0]:  # room for the labels at the bars' ends
+            ax.set_xlim(min(b[lo] for b in bars) / 3.5,
+                        max(b[hi] for b in bars) * 3.5)
     axes[0].set_yticks(range(len(bars)))
     axes[0].set_yticklabels([b["choice"] for b in bars], fontsize=8)
     axes[1].legend(fontsize=7, loc="lower right")

@@ -303,17 +303,22 @@ class Report:
                      ".prm`)", "", slump_fidelity.study_table(settings), ""]
             if study == "dem_fidelity_seeds":
                 reference = settings[0]
-        bars = slump_fidelity.tornado_bars(loaded)
+        bars = slump_fidelity.tornado_bars(loaded, reference.a) \
+            if reference else []
         if reference and reference.k and bars:
             wedge = math.sqrt(1.09) - 0.3
             path = slump_fidelity.draw_tornado(
                 bars, reference.k, reference.k / reference.a * wedge / 4,
                 os.path.join(self.fig_dir, "dem_fidelity_tornado.png"))
             text += ["![tornado](figures/" + os.path.basename(path) + ")",
-                     "", "*How far each unstated choice moves k (left) and "
-                     "l_c/d per unit mean adhesion (right), from the "
-                     "reference (black line); bars span the settings of "
-                     "each study, labelled at their ends.*", ""]
+                     "", "*How far each unstated choice moves k (left, in "
+                     "the Bond number of Eq. 11's pair mass: k / a times "
+                     "the reference's a, so that the normalisation shows "
+                     "only what it changes beyond its factor on Bond) and "
+                     "l_c/d per unit mean adhesion F_adh/(m_p g) (right, "
+                     "Eq. 21 with mu_s = 0.3), from the reference (black "
+                     "line); bars span the settings of each study, labelled "
+                     "at their ends; the paper's values dashed.*", ""]
             self.add_k_uncertainty(reference, loaded)
             self.add_bridge(reference, "reference choices")
         groups = slump_fidelity.fig12_groups(
@@ -383,11 +388,14 @@ class Report:
                 if not st.k or slump_fidelity.is_reference(st) \
                         or study == "dem_fidelity_seeds":
                     continue
+                # k in the reference's Bond (Eq. 11): a normalisation
+                # counts for what it changes beyond its factor on Bond.
+                k = st.k / st.a * reference.a
                 if study in ("dem_fidelity_time_step",
                              "dem_fidelity_tolerance"):
-                    numerics = max(numerics, abs(st.k - reference.k))
+                    numerics = max(numerics, abs(k - reference.k))
                 else:
-                    physical.append((st.k, f"{choice}: "
+                    physical.append((k, f"{choice}: "
                                      + slump_fidelity.setting_label(st)))
         total = math.sqrt(boot ** 2 + real ** 2 + numerics ** 2)
         note = (f"bootstrap {boot:.3f}, realisation {real:.3f} "
@@ -396,8 +404,15 @@ class Report:
             lo, hi = min(physical), max(physical)
             note += (f"; the choices the paper leaves open move it from "
                      f"{lo[0]:.3f} ({lo[1]}) to {hi[0]:.3f} ({hi[1]})")
-        self.add("k, reference choices, whole uncertainty",
+        self.add("k, reference choices, whole uncertainty (Bond of Eq. "
+                 "11's pair mass)",
                  f"{reference.k:.3f} +- {total:.3f}", "0.45", note)
+        a = reference.a
+        self.add("k per unit mean adhesion F_adh/(m_p g) (Bond read as in "
+                 "Eq. 14, the bridge's reading)",
+                 f"{reference.k / a:.3f} +- {total / a:.3f}", "0.45",
+                 f"k / a, a = {a:.4f}: the paper's Bond convention alone "
+                 "moves the comparison by a factor 1/a")
 
     # ------------------------------------------------------------- Fig. 11
     def fig11(self, fit):
