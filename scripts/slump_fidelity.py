@@ -391,8 +391,10 @@ def draw_fig12(groups, path):
                 if slump_figures.is_stable(r):
                     ax.plot(x, num(r, key), "s", mfc="none", ms=9,
                             color=f"C{n}")
-    a1.plot(*zip(*PAPER["zc_bond"]), "k*", ms=11, label="paper (Fig. 12)")
-    a2.plot(*zip(*PAPER["phi_bond"]), "k*", ms=11, label="paper (Sec. IV C)")
+    a1.plot(*zip(*PAPER["zc_bond"]), "k*--", ms=11, lw=0.8,
+            label="paper (Fig. 12: 0.75 -> 1.3)")
+    a2.plot(*zip(*PAPER["phi_bond"]), "k*--", ms=11, lw=0.8,
+            label="paper (Sec. IV C: 0.78 -> 0.82)")
     a1.set_ylabel("$Z_c$ (tensile cohesive contacts per grain, at the end)")
     a2.set_ylabel("$\\phi$ (final deposit)")
     for ax in (a1, a2):
