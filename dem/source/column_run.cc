@@ -67,7 +67,7 @@ namespace slump::dem
     Rng              placement(p.simulation.seed ^ 0x5eed5eed5eed5eedULL);
     ColumnExperiment experiment(column, p.rain_box, log);
     auto             parameters = p.simulation;
-    parameters.law.bond         = 0.; // the preparation is cohesionless
+    parameters.law              = experiment.preparation_law(p.simulation.law);
     Simulation sim(make_rain_box(experiment.preparation(), placement),
                    parameters);
     Runner     runner(p, fingerprint(context.parameters()), policy, log);

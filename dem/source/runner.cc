@@ -231,5 +231,6 @@ namespace slump::dem
     const Coordination z = coordination(sim);
     s.set("Z", z.z);
     s.set("Zc", z.z_cohesive);
+    summarise_cohesion(sim, s);
   }
 } // namespace slump::dem

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace slump::dem
@@ -72,6 +73,22 @@ namespace slump::dem
       step();
   }
 
+  AdhesionRule Simulation::adhesion_rule() const
+  {
+    return {prm.law.bond,
+            prm.gravity,
+            mean_grain_mass(sys.disks),
+            prm.law.bond_normalisation};
+  }
+
+  BondRule Simulation::bond_rule() const
+  {
+    return {prm.law.bond_model,
+            prm.law.cohesion_existing_only,
+            prm.law.cohesion_range,
+            rebuild_alert};
+  }
+
   // Cohesion is switched on at the start of the first step that ends after
   // the cohesion start time. With "existing contacts only", the pairs whose
   // gap is then within the cohesion range are marked and no other pair ever
@@ -85,8 +102,7 @@ namespace slump::dem
     contact_graph.rebuild(sys.disks,
                           sys.walls,
                           prm.rough_distance * rmax,
-                          prm.law.bond,
-                          prm.gravity,
+                          adhesion_rule(),
                           !prm.law.cohesion_existing_only,
                           prm.alert_distance * rmax,
                           prm.solver.partition);
@@ -97,22 +113,25 @@ namespace slump::dem
     max_move2           = 0.;
     rebuild_alert       = prm.alert_distance * rmax;
     rebuild_rough       = prm.rough_distance * rmax;
-    const auto &d       = sys.disks;
+    const auto    &d    = sys.disks;
+    const BondRule rule = bond_rule();
     for (std::size_t p = 0; p < contact_graph.size(); ++p)
     {
-      if (!prm.law.cohesion_existing_only)
-      {
-        contact_graph.cohesive[p] = 1;
-        continue;
-      }
       const std::uint32_t a = contact_graph.a[p], b = contact_graph.b[p];
       double              g;
       if (contact_graph.wall[p])
+      {
+        if (!sys.walls[b].cohesive)
+        {
+          contact_graph.cohesive[p] = bond_state::none;
+          continue;
+        }
         g = wall_gap(sys.walls[b], d.x[a], d.y[a], d.radius[a]).gap;
+      }
       else
         g = std::hypot(d.x[b] - d.x[a], d.y[b] - d.y[a]) - d.radius[a]
             - d.radius[b];
-      contact_graph.cohesive[p] = g <= prm.law.cohesion_range ? 1 : 0;
+      contact_graph.cohesive[p] = rule.initial_state(g);
     }
   }
 
@@ -140,8 +159,7 @@ namespace slump::dem
       contact_graph.rebuild(sys.disks,
                             sys.walls,
                             rough,
-                            prm.law.bond,
-                            prm.gravity,
+                            adhesion_rule(),
                             cohesion_on && !prm.law.cohesion_existing_only,
                             alert,
                             prm.solver.partition);
@@ -164,6 +182,13 @@ namespace slump::dem
     const auto            t2 = Clock::now();
 
     update();
+    if (cohesion_on && prm.law.bond_model == BondModel::force_threshold)
+      diagnostics.bonds_broken
+        = break_saturated_bonds(contact_set,
+                                slots,
+                                prm.theta * prm.time_step,
+                                prm.law.cohesion_range,
+                                contact_graph);
     const auto t3 = Clock::now();
 
     diagnostics.sweeps    = s.sweeps;
@@ -193,7 +218,8 @@ namespace slump::dem
     const bool   restitution = law.normal_law == NormalLaw::restitution;
     const bool   shifted
       = law.friction_threshold == FrictionThreshold::shifted_cone;
-    const std::size_t n = d.size();
+    const std::size_t n     = d.size();
+    const BondRule    bonds = bond_rule();
 
     auto &g = contact_graph;
     // The disks' slots, then the three idle slots of the packed blocks
@@ -229,19 +255,16 @@ namespace slump::dem
           }
           slot_i = std::uint32_t(slots.size()); // the wall's own slot
           slot_j = g.slot_of[a];
-          mu     = law.wall_friction;
+          // A glued grain rubs like a grain.
+          mu = sys.walls[b].kind == Wall::Kind::disk ? law.friction
+                                                     : law.wall_friction;
         }
         else
           slot_j = g.slot_of[b];
-        // Cohesion: on, allowed for this pair, and within range.
-        bool cohesive = false;
-        if (cohesion_on && g.cohesive[p])
-        {
-          if (gap <= law.cohesion_range)
-            cohesive = true;
-          else if (law.cohesion_existing_only)
-            g.cohesive[p] = 0; // broken for good
-        }
+        // Cohesion: on, a wall that bonds, and the bond model's rule.
+        const bool cohesive = cohesion_on
+                              && (!g.wall[p] || sys.walls[b].cohesive)
+                              && bonds.acts(gap, g.cohesive[p]);
         double c_n;
         if (restitution && gap <= 0.)
           c_n = law.restitution * std::min(un0, 0.);

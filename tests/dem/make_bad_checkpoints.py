@@ -10,6 +10,8 @@ good, truncated, wrong = sys.argv[1:4]
 data = open(good, "rb").read()
 assert data[:8] == b"SLUMPDEM", "not a slump-dem checkpoint"
 open(truncated, "wb").write(data[: len(data) // 2])
+version = struct.unpack("<I", data[8:12])[0]
+assert version != 99, "the wrong version must differ from the file's"
 open(wrong, "wb").write(data[:8] + struct.pack("<I", 99) + data[12:])
 if len(sys.argv) > 4:
     # One byte in the middle of the data and one near its end flipped: the

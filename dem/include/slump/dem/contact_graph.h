@@ -32,6 +32,8 @@
 
 namespace slump::dem
 {
+  struct AdhesionRule;
+
   /// How the disks are split into the two blocks of the sweep.
   enum class Partition
   {
@@ -77,13 +79,12 @@ namespace slump::dem
     /// Rebuild from the disks and active walls: every pair with a gap below
     /// rough_distance. Impulses and cohesion flags of pairs that were in the
     /// old list are kept; new pairs get zero impulses and the cohesion flag
-    /// new_pair_cohesive. bond: the Bond number for F_adh. The blocks
-    /// balance the close pairs (gap <= alert_distance).
+    /// new_pair_cohesive. adhesion_rule: F_adh of a pair (bond_model.h).
+    /// The blocks balance the close pairs (gap <= alert_distance).
     void rebuild(const Disks             &disks,
                  const std::vector<Wall> &walls,
                  double                   rough_distance,
-                 double                   bond,
-                 double                   gravity,
+                 const AdhesionRule      &adhesion_rule,
                  bool                     new_pair_cohesive,
                  double                   alert_distance = 0.,
                  Partition                partition      = Partition::spatial);

@@ -182,6 +182,14 @@ namespace slump::dem
       return block(k).r_t[lane_of[k] % 8];
     }
 
+    /// Zero the impulses of contact k in its lane (the warm start of the
+    /// next step, should its lane be reused in place).
+    void reset_impulses(std::size_t k)
+    {
+      PackedBlock &P        = storage[lane_of[k] / 8];
+      P.r_n[lane_of[k] % 8] = P.r_t[lane_of[k] % 8] = 0.;
+    }
+
   private:
     void               pad_block();  // idle lanes to the end of the block
     void               open_block(); // a new last block
