@@ -226,6 +226,178 @@ namespace slump::fem
     }
   } // namespace
 
+  namespace
+  {
+    template <int dim>
+    using VelocityNodes
+      = std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>;
+    template <int dim>
+    using PressureNodes = std::array<double, TaylorHoodReference<dim>::n_p>;
+    template <int dim>
+    using PointTensors
+      = std::array<Tensor<1, dim>, TaylorHoodReference<dim>::n_q>;
+
+    // The state at the quadrature points of one cell from its nodal values
+    // (ul, pl; uo, uoo of the two earlier steps when unsteady): u, grad u,
+    // p, D(u) and the BDF derivative du/dt = a0 u + a1 u^n + a2 u^(n-1),
+    // into the material's inputs, dudt and the kept state st.
+    template <int dim>
+    void evaluate_point_state(const TaylorHoodReference<dim> &ref,
+                              const CellGeometry<dim>        &geometry,
+                              const VelocityNodes<dim>       &ul,
+                              const PressureNodes<dim>       &pl,
+                              const VelocityNodes<dim>       &uo,
+                              const VelocityNodes<dim>       &uoo,
+                              const TimeDiscretisation       &td,
+                              MaterialInputs<dim>            &in,
+                              PointTensors<dim>              &dudt,
+                              std::array<typename QuadratureState<dim>::Point,
+                                         TaylorHoodReference<dim>::n_q> &st)
+    {
+      constexpr unsigned int nu       = TaylorHoodReference<dim>::n_u;
+      constexpr unsigned int np       = TaylorHoodReference<dim>::n_p;
+      const bool             unsteady = !td.steady;
+      for (unsigned int q = 0; q < TaylorHoodReference<dim>::n_q; ++q)
+      {
+        Tensor<2, dim> grad_u;
+        Tensor<1, dim> v, v_old, v_oo;
+        const auto    &N = ref.Nu[q];
+        const auto    &g = geometry.gu[q];
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            v[c] += N[a] * ul[c][a];
+            for (unsigned int d = 0; d < dim; ++d)
+              grad_u[c][d] += ul[c][a] * g[d][a];
+            if (unsteady)
+            {
+              v_old[c] += N[a] * uo[c][a];
+              v_oo[c] += N[a] * uoo[c][a];
+            }
+          }
+        double p = 0.;
+        for (unsigned int a = 0; a < np; ++a)
+          p += ref.Np[q][a] * pl[a];
+        if (unsteady)
+          dudt[q] = td.a0 * v + td.a1 * v_old + td.a2 * v_oo;
+        in.position[q]    = geometry.x[q];
+        in.pressure[q]    = p;
+        in.strain_rate[q] = symmetrize(grad_u);
+        st[q].u           = v;
+        st[q].grad_u      = grad_u;
+        st[q].JxW         = geometry.JxW[q];
+      }
+    }
+
+    // The cell's residual (ru, rp) and load (lu) at the material's values
+    // out, which are also kept in st for the next assemble_matrix():
+    //   R_u(N_a e_c) = ((f - rho du/dt - rho u.grad u)_c N_a
+    //                   + p d_c N_a - 2 eta (D grad N_a)_c) JxW,
+    //   R_p(M_a) = M_a div u JxW,   load_u(N_a e_c) = f_c N_a JxW.
+    template <int dim>
+    void add_point_residuals(const TaylorHoodReference<dim>    &ref,
+                             const CellGeometry<dim>           &geometry,
+                             const Equations<dim>              &equations,
+                             const MaterialInputs<dim>         &in,
+                             const MaterialOutputs             &out,
+                             const std::vector<Vector<double>> &body,
+                             const PointTensors<dim>           &dudt,
+                             const bool                         unsteady,
+                             std::array<typename QuadratureState<dim>::Point,
+                                        TaylorHoodReference<dim>::n_q> &st,
+                             VelocityNodes<dim>                        &ru,
+                             VelocityNodes<dim>                        &lu,
+                             PressureNodes<dim>                        &rp)
+    {
+      constexpr unsigned int nu = TaylorHoodReference<dim>::n_u;
+      constexpr unsigned int np = TaylorHoodReference<dim>::n_p;
+      for (auto &r : ru)
+        r.fill(0.);
+      for (auto &r : lu)
+        r.fill(0.);
+      rp.fill(0.);
+      for (unsigned int q = 0; q < TaylorHoodReference<dim>::n_q; ++q)
+      {
+        auto        &s       = st[q];
+        const double rho     = out.density[q];
+        const double eta     = out.viscosity[q];
+        s.rho                = rho;
+        s.eta                = eta;
+        s.eta_strain_rate    = out.viscosity_derivative_strain_rate[q];
+        s.eta_pressure       = out.viscosity_derivative_pressure[q];
+        const double   JxW   = geometry.JxW[q];
+        Tensor<1, dim> force = rho * equations.gravity;
+        if (equations.body_force)
+          for (unsigned int d = 0; d < dim; ++d)
+            force[d] += body[q][d];
+        Tensor<1, dim> inertia;
+        if (unsteady)
+          inertia = rho * dudt[q];
+        if (equations.convection)
+          inertia += rho * (s.grad_u * s.u);
+        const auto  &D = in.strain_rate[q];
+        const double p = in.pressure[q];
+        const auto  &N = ref.Nu[q];
+        const auto  &g = geometry.gu[q];
+        for (unsigned int c = 0; c < dim; ++c)
+        {
+          const double            fN = (force[c] - inertia[c]) * JxW;
+          const double            lN = force[c] * JxW;
+          std::array<double, dim> sg;
+          for (unsigned int d = 0; d < dim; ++d)
+            sg[d] = (c == d ? p : 0.) * JxW - 2. * eta * D[c][d] * JxW;
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            double r = fN * N[a];
+            for (unsigned int d = 0; d < dim; ++d)
+              r += sg[d] * g[d][a];
+            ru[c][a] += r;
+            lu[c][a] += lN * N[a];
+          }
+        }
+        const double div_u = trace(s.grad_u) * JxW;
+        for (unsigned int a = 0; a < np; ++a)
+          rp[a] += ref.Np[q][a] * div_u;
+      }
+    }
+  } // namespace
+
+  template <int dim>
+  void NavierStokesSolver<dim>::add_open_boundary_traction(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const double                                          time,
+    FEFaceValues<dim>                                    &fe_face_values,
+    Vector<double>                                       &local_rhs,
+    Vector<double>                                       &local_load) const
+  {
+    // The prescribed normal stress -p_0 n on the open faces of the cell.
+    if (!boundary.has_open_boundary() || !cell->at_boundary())
+      return;
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary()
+          && boundary.is_open(cell->face(f)->boundary_id()))
+      {
+        fe_face_values.reinit(cell, f);
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+        {
+          const double p0
+            = boundary.open_pressure(fe_face_values.quadrature_point(q), time);
+          if (p0 == 0.)
+            continue;
+          const Tensor<1, dim> traction = -p0 * fe_face_values.normal_vector(q);
+          for (unsigned int i = 0; i < reference.n_dc; ++i)
+            if (reference.component[i] < dim)
+            {
+              const double t = traction[reference.component[i]]
+                               * fe_face_values.shape_value(i, q)
+                               * fe_face_values.JxW(q);
+              local_rhs(i) += t;
+              local_load(i) += t;
+            }
+        }
+      }
+  }
+
   template <int dim>
   double
   NavierStokesSolver<dim>::assemble_residual(const VectorType         &U,
@@ -268,10 +440,11 @@ namespace slump::fem
     auto       rhs_values  = write_values(system_rhs);
     auto       load_values = write_values(load_vector);
 
-    std::array<std::array<double, nu>, dim> ul, uo, uoo, ru, lu;
-    std::array<double, np>                  pl, po, poo, rp;
-    Vector<double>                          local_rhs(ndc), local_load(ndc);
-    std::vector<types::global_dof_index>    dof_indices(ndc);
+    VelocityNodes<dim>                   ul, uo, uoo, ru, lu;
+    PressureNodes<dim>                   pl, po, poo, rp;
+    PointTensors<dim>                    dudt;
+    Vector<double>                       local_rhs(ndc), local_load(ndc);
+    std::vector<types::global_dof_index> dof_indices(ndc);
 
     const auto &cells = cell_data.cells();
     state.cells.resize(cells.size());
@@ -285,135 +458,39 @@ namespace slump::fem
         gather<dim>(c, ref, old_values, uo, po);
         gather<dim>(c, ref, oo_values, uoo, poo);
       }
-
-      // The state at the quadrature points.
-      std::array<Tensor<1, dim>, nq> dudt;
-      auto                          &st = state.cells[ci];
-      for (unsigned int q = 0; q < nq; ++q)
-      {
-        Tensor<2, dim> grad_u;
-        Tensor<1, dim> v, v_old, v_oo;
-        const auto    &N = ref.Nu[q];
-        const auto    &g = geometry.gu[q];
-        for (unsigned int c = 0; c < dim; ++c)
-          for (unsigned int a = 0; a < nu; ++a)
-          {
-            v[c] += N[a] * ul[c][a];
-            for (unsigned int d = 0; d < dim; ++d)
-              grad_u[c][d] += ul[c][a] * g[d][a];
-            if (unsteady)
-            {
-              v_old[c] += N[a] * uo[c][a];
-              v_oo[c] += N[a] * uoo[c][a];
-            }
-          }
-        double p = 0.;
-        for (unsigned int a = 0; a < np; ++a)
-          p += ref.Np[q][a] * pl[a];
-        if (unsteady)
-          dudt[q] = td.a0 * v + td.a1 * v_old + td.a2 * v_oo;
-        in.position[q]    = geometry.x[q];
-        in.pressure[q]    = p;
-        in.strain_rate[q] = symmetrize(grad_u);
-        st[q].u           = v;
-        st[q].grad_u      = grad_u;
-        st[q].JxW         = geometry.JxW[q];
-      }
+      evaluate_point_state<dim>(
+        ref, geometry, ul, pl, uo, uoo, td, in, dudt, state.cells[ci]);
       if (phase_evaluator)
         phase_evaluator(c.cell, quadrature, in.phase);
       material.evaluate(in, out);
       if (equations.body_force)
         equations.body_force->vector_value_list(in.position, body);
+      add_point_residuals<dim>(ref,
+                               geometry,
+                               equations,
+                               in,
+                               out,
+                               body,
+                               dudt,
+                               unsteady,
+                               state.cells[ci],
+                               ru,
+                               lu,
+                               rp);
 
-      for (auto &r : ru)
-        r.fill(0.);
-      for (auto &r : lu)
-        r.fill(0.);
-      rp.fill(0.);
-      for (unsigned int q = 0; q < nq; ++q)
-      {
-        auto        &s       = st[q];
-        const double rho     = out.density[q];
-        const double eta     = out.viscosity[q];
-        s.rho                = rho;
-        s.eta                = eta;
-        s.eta_strain_rate    = out.viscosity_derivative_strain_rate[q];
-        s.eta_pressure       = out.viscosity_derivative_pressure[q];
-        const double   JxW   = geometry.JxW[q];
-        Tensor<1, dim> force = rho * equations.gravity;
-        if (equations.body_force)
-          for (unsigned int d = 0; d < dim; ++d)
-            force[d] += body[q][d];
-        Tensor<1, dim> inertia;
-        if (unsteady)
-          inertia = rho * dudt[q];
-        if (equations.convection)
-          inertia += rho * (s.grad_u * s.u);
-        const auto  &D = in.strain_rate[q];
-        const double p = in.pressure[q];
-        const auto  &N = ref.Nu[q];
-        const auto  &g = geometry.gu[q];
-        for (unsigned int c = 0; c < dim; ++c)
-        {
-          // R_u(N_a e_c) = ((f - rho du/dt - rho u.grad u)_c N_a
-          //                 + p d_c N_a - 2 eta (D grad N_a)_c) JxW.
-          const double            fN = (force[c] - inertia[c]) * JxW;
-          const double            lN = force[c] * JxW;
-          std::array<double, dim> sg;
-          for (unsigned int d = 0; d < dim; ++d)
-            sg[d] = (c == d ? p : 0.) * JxW - 2. * eta * D[c][d] * JxW;
-          for (unsigned int a = 0; a < nu; ++a)
-          {
-            double r = fN * N[a];
-            for (unsigned int d = 0; d < dim; ++d)
-              r += sg[d] * g[d][a];
-            ru[c][a] += r;
-            lu[c][a] += lN * N[a];
-          }
-        }
-        const double div_u = trace(s.grad_u) * JxW;
-        for (unsigned int a = 0; a < np; ++a)
-          rp[a] += ref.Np[q][a] * div_u;
-      }
-      for (unsigned int c = 0; c < dim; ++c)
+      for (unsigned int cc = 0; cc < dim; ++cc)
         for (unsigned int a = 0; a < nu; ++a)
         {
-          local_rhs(ref.velocity_dof[c][a])  = ru[c][a];
-          local_load(ref.velocity_dof[c][a]) = lu[c][a];
+          local_rhs(ref.velocity_dof[cc][a])  = ru[cc][a];
+          local_load(ref.velocity_dof[cc][a]) = lu[cc][a];
         }
       for (unsigned int a = 0; a < np; ++a)
       {
         local_rhs(ref.pressure_dof[a])  = rp[a];
         local_load(ref.pressure_dof[a]) = 0.;
       }
-
-      // Open boundaries: the prescribed normal stress -p_0 n.
-      if (boundary.has_open_boundary() && c.cell->at_boundary())
-        for (const unsigned int f : c.cell->face_indices())
-          if (c.cell->face(f)->at_boundary()
-              && boundary.is_open(c.cell->face(f)->boundary_id()))
-          {
-            fe_face_values.reinit(c.cell, f);
-            for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-            {
-              const double p0
-                = boundary.open_pressure(fe_face_values.quadrature_point(q),
-                                         td.time);
-              if (p0 == 0.)
-                continue;
-              const Tensor<1, dim> traction
-                = -p0 * fe_face_values.normal_vector(q);
-              for (unsigned int i = 0; i < ndc; ++i)
-                if (ref.component[i] < dim)
-                {
-                  const double t = traction[ref.component[i]]
-                                   * fe_face_values.shape_value(i, q)
-                                   * fe_face_values.JxW(q);
-                  local_rhs(i) += t;
-                  local_load(i) += t;
-                }
-            }
-          }
+      add_open_boundary_traction(
+        c.cell, td.time, fe_face_values, local_rhs, local_load);
 
       if (c.scatter != Scatter::generic)
       {
@@ -492,6 +569,193 @@ namespace slump::fem
     }
   } // namespace
 
+  namespace
+  {
+    // The local blocks of one cell's linearisation: A[c][d] (velocity-
+    // velocity, nu x nu each), BT[c] (velocity test, pressure trial) and
+    // B[c] (pressure test, velocity trial), and the Schur-complement
+    // matrices (pressure mass 1/eta, pressure Laplacian 1/rho).
+    template <int dim> struct LocalBlocks
+    {
+      using R               = TaylorHoodReference<dim>;
+      std::vector<double> A = std::vector<double>(dim * dim * R::n_u * R::n_u);
+      std::array<std::array<std::array<double, R::n_p>, R::n_u>, dim> BT;
+      std::array<std::array<std::array<double, R::n_u>, R::n_p>, dim> B;
+      FullMatrix<double> matrix{R::n_dc, R::n_dc}, mass{R::n_dc, R::n_dc},
+        laplace{R::n_dc, R::n_dc};
+
+      void clear(const bool schur, const bool with_laplace)
+      {
+        std::fill(A.begin(), A.end(), 0.);
+        for (auto &x : BT)
+          for (auto &y : x)
+            y.fill(0.);
+        for (auto &x : B)
+          for (auto &y : x)
+            y.fill(0.);
+        if (schur)
+          mass = 0.;
+        if (with_laplace)
+          laplace = 0.;
+      }
+
+      // A, BT and B in the FESystem's local order, into matrix.
+      void copy_to_matrix(const TaylorHoodReference<dim> &ref)
+      {
+        constexpr unsigned int nu = R::n_u;
+        for (unsigned int cc = 0; cc < dim; ++cc)
+          for (unsigned int a = 0; a < nu; ++a)
+          {
+            const unsigned int i = ref.velocity_dof[cc][a];
+            for (unsigned int d = 0; d < dim; ++d)
+              for (unsigned int b = 0; b < nu; ++b)
+                matrix(i, ref.velocity_dof[d][b])
+                  = A[((cc * dim + d) * nu + a) * nu + b];
+            for (unsigned int p = 0; p < R::n_p; ++p)
+            {
+              matrix(i, ref.pressure_dof[p]) = BT[cc][a][p];
+              matrix(ref.pressure_dof[p], i) = B[cc][p][a];
+            }
+          }
+      }
+    };
+
+    // What the linearisation of one assembly adds at a quadrature point.
+    struct PointMatrixOptions
+    {
+      bool   newton, schur, laplace, convect;
+      double a0, spd_safety;
+    };
+
+    // The contribution of quadrature point q (state s) to the blocks: the
+    // Picard or Newton tangent of the header's comment, with the SPD
+    // safety alpha on the strain-rate term.
+    template <int dim>
+    void add_point_matrix(const TaylorHoodReference<dim>             &ref,
+                          const CellGeometry<dim>                    &geometry,
+                          const unsigned int                          q,
+                          const typename QuadratureState<dim>::Point &s,
+                          const PointMatrixOptions                   &o,
+                          LocalBlocks<dim>                           &blocks)
+    {
+      constexpr unsigned int        nu = TaylorHoodReference<dim>::n_u;
+      constexpr unsigned int        np = TaylorHoodReference<dim>::n_p;
+      const double                  w  = s.JxW;
+      const double                  wr = w * s.rho;
+      const auto                   &g  = geometry.gu[q];
+      const auto                   &N  = ref.Nu[q];
+      const auto                   &Np = ref.Np[q];
+      const SymmetricTensor<2, dim> D  = symmetrize(s.grad_u);
+
+      // Newton coefficients of the viscous term.
+      double c_strain = 0., c_pressure = 0.;
+      if (o.newton)
+      {
+        const double gd = std::sqrt(2. * (D * D));
+        const double de = s.eta_strain_rate;
+        if (gd > 0. && de != 0.)
+        {
+          double alpha = 1.;
+          if (de < 0. && s.eta + gd * de < (1. - o.spd_safety) * s.eta)
+            alpha = o.spd_safety * s.eta / (-gd * de);
+          c_strain = 4. * alpha * de / gd;
+        }
+        c_pressure = 2. * s.eta_pressure;
+      }
+      std::array<double, nu>                  m;
+      std::array<std::array<double, nu>, dim> DG;
+      for (unsigned int b = 0; b < nu; ++b)
+      {
+        double ug = 0.;
+        if (o.convect)
+          for (unsigned int d = 0; d < dim; ++d)
+            ug += s.u[d] * g[d][b];
+        m[b] = wr * (o.a0 * N[b] + ug);
+        if (o.newton)
+          for (unsigned int cc = 0; cc < dim; ++cc)
+          {
+            double x = 0.;
+            for (unsigned int d = 0; d < dim; ++d)
+              x += D[cc][d] * g[d][b];
+            DG[cc][b] = x;
+          }
+      }
+      if (o.newton)
+        add_velocity_blocks<dim, true>(g,
+                                       N,
+                                       m,
+                                       DG,
+                                       w * s.eta,
+                                       w * c_strain,
+                                       o.convect ? wr * s.grad_u
+                                                 : Tensor<2, dim>(),
+                                       blocks.A.data());
+      else
+        add_velocity_blocks<dim, false>(
+          g, N, m, DG, w * s.eta, 0., Tensor<2, dim>(), blocks.A.data());
+
+      for (unsigned int cc = 0; cc < dim; ++cc)
+        for (unsigned int a = 0; a < nu; ++a)
+        {
+          const double ga  = -w * g[cc][a];
+          const double dga = o.newton ? w * c_pressure * DG[cc][a] : 0.;
+          for (unsigned int p = 0; p < np; ++p)
+          {
+            blocks.BT[cc][a][p] += (ga + dga) * Np[p];
+            blocks.B[cc][p][a] += ga * Np[p];
+          }
+        }
+      if (o.schur)
+        for (unsigned int p = 0; p < np; ++p)
+          for (unsigned int r = 0; r < np; ++r)
+          {
+            const unsigned i = ref.pressure_dof[p], j = ref.pressure_dof[r];
+            blocks.mass(i, j) += Np[p] * Np[r] / s.eta * w;
+            if (o.laplace)
+            {
+              double gg = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                gg += geometry.gp[q][d][p] * geometry.gp[q][d][r];
+              blocks.laplace(i, j) += gg / s.rho * w;
+            }
+          }
+    }
+  } // namespace
+
+  template <int dim>
+  void NavierStokesSolver<dim>::add_open_boundary_penalty(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const double                                          inv_rho,
+    const double                                          volume,
+    FEFaceValues<dim>                                    &fe_face_values,
+    FullMatrix<double>                                   &local_laplace) const
+  {
+    // The weak Dirichlet term of the preconditioner's Laplacian on open
+    // faces (the traction fixes the pressure there; penalty c/h with the
+    // cell's mean 1/rho), which makes it Cahouet-Chabard's and non-singular.
+    const double penalty = linear_solver.parameters().laplace_open_penalty;
+    if (penalty <= 0. || !boundary.has_open_boundary() || !cell->at_boundary())
+      return;
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary()
+          && boundary.is_open(cell->face(f)->boundary_id()))
+      {
+        fe_face_values.reinit(cell, f);
+        const double pen
+          = penalty * inv_rho / volume / cell->minimum_vertex_distance();
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+          for (unsigned int p = 0; p < reference.n_p; ++p)
+            for (unsigned int r = 0; r < reference.n_p; ++r)
+            {
+              const unsigned i = reference.pressure_dof[p],
+                             j = reference.pressure_dof[r];
+              local_laplace(i, j) += pen * fe_face_values.shape_value(i, q)
+                                     * fe_face_values.shape_value(j, q)
+                                     * fe_face_values.JxW(q);
+            }
+      }
+  }
+
   template <int dim>
   void
   NavierStokesSolver<dim>::assemble_matrix(const TimeDiscretisation &td,
@@ -499,25 +763,23 @@ namespace slump::fem
   {
     TimerOutput::Scope t(timer, "assembly: matrix");
     AssertThrow(state.valid, ExcInternalError());
-    using R                        = TaylorHoodReference<dim>;
-    using Scatter                  = typename CellAssemblyData<dim>::Scatter;
-    constexpr unsigned int nq      = R::n_q;
-    constexpr unsigned int nu      = R::n_u;
-    constexpr unsigned int np      = R::n_p;
-    constexpr unsigned int ndc     = R::n_dc;
-    const R               &ref     = reference;
-    const bool             newton  = linearisation == Linearisation::newton;
-    const bool             schur   = linear_solver.needs_pressure_matrices();
-    const bool             laplace = schur && !td.steady;
-    const bool             convect = equations.convection;
-    const double           a0      = td.steady ? 0. : td.a0;
-    const double           laplace_open_penalty
-      = linear_solver.parameters().laplace_open_penalty;
+    using R                    = TaylorHoodReference<dim>;
+    using Scatter              = typename CellAssemblyData<dim>::Scatter;
+    constexpr unsigned int nq  = R::n_q;
+    constexpr unsigned int ndc = R::n_dc;
+    const R               &ref = reference;
+    PointMatrixOptions     o;
+    o.newton     = linearisation == Linearisation::newton;
+    o.schur      = linear_solver.needs_pressure_matrices();
+    o.laplace    = o.schur && !td.steady;
+    o.convect    = equations.convection;
+    o.a0         = td.steady ? 0. : td.a0;
+    o.spd_safety = spd_safety;
 
     system_matrix = 0.;
-    if (schur)
+    if (o.schur)
       pressure_mass = 0.;
-    if (laplace)
+    if (o.laplace)
       pressure_laplace = 0.;
 
     FEValues<dim>     fe_values(mapping,
@@ -543,183 +805,49 @@ namespace slump::fem
                                                      csr[bi * nb + bj])
                    && have_csr;
 
-    // Local blocks: A[c][d] (velocity-velocity, nu x nu), BT[c] (velocity
-    // test, pressure trial, nu x np), B[c] (pressure test, velocity trial).
-    std::vector<double> A(dim * dim * nu * nu);
-    std::array<std::array<std::array<double, np>, nu>, dim> BT;
-    std::array<std::array<std::array<double, nu>, np>, dim> B;
-    FullMatrix<double> local_matrix(ndc, ndc), local_mass(ndc, ndc),
-      local_laplace(ndc, ndc);
-    std::vector<types::global_dof_index>    dof_indices(ndc);
-    std::array<double, nu>                  m;
-    std::array<std::array<double, nu>, dim> DG;
-
-    const auto &cells = cell_data.cells();
+    LocalBlocks<dim>                     blocks;
+    std::vector<types::global_dof_index> dof_indices(ndc);
+    const auto                          &cells = cell_data.cells();
     for (unsigned int ci = 0; ci < cells.size(); ++ci)
     {
       const auto &c  = cells[ci];
       const auto &st = state.cells[ci];
       geometry.reinit(c, ref, fe_values);
-      std::fill(A.begin(), A.end(), 0.);
-      for (auto &x : BT)
-        for (auto &y : x)
-          y.fill(0.);
-      for (auto &x : B)
-        for (auto &y : x)
-          y.fill(0.);
-      if (schur)
-        local_mass = 0.;
-      if (laplace)
-        local_laplace = 0.;
-
+      blocks.clear(o.schur, o.laplace);
       for (unsigned int q = 0; q < nq; ++q)
+        add_point_matrix<dim>(ref, geometry, q, st[q], o, blocks);
+      blocks.copy_to_matrix(ref);
+      if (o.laplace)
       {
-        const auto                   &s  = st[q];
-        const double                  w  = s.JxW;
-        const double                  wr = w * s.rho;
-        const auto                   &g  = geometry.gu[q];
-        const auto                   &N  = ref.Nu[q];
-        const auto                   &Np = ref.Np[q];
-        const SymmetricTensor<2, dim> D  = symmetrize(s.grad_u);
-
-        // Newton coefficients of the viscous term.
-        double c_strain = 0., c_pressure = 0.;
-        if (newton)
-        {
-          const double gd = std::sqrt(2. * (D * D));
-          const double de = s.eta_strain_rate;
-          if (gd > 0. && de != 0.)
-          {
-            double alpha = 1.;
-            if (de < 0. && s.eta + gd * de < (1. - spd_safety) * s.eta)
-              alpha = spd_safety * s.eta / (-gd * de);
-            c_strain = 4. * alpha * de / gd;
-          }
-          c_pressure = 2. * s.eta_pressure;
-        }
-        for (unsigned int b = 0; b < nu; ++b)
-        {
-          double ug = 0.;
-          if (convect)
-            for (unsigned int d = 0; d < dim; ++d)
-              ug += s.u[d] * g[d][b];
-          m[b] = wr * (a0 * N[b] + ug);
-          if (newton)
-            for (unsigned int cc = 0; cc < dim; ++cc)
-            {
-              double x = 0.;
-              for (unsigned int d = 0; d < dim; ++d)
-                x += D[cc][d] * g[d][b];
-              DG[cc][b] = x;
-            }
-        }
-        if (newton)
-          add_velocity_blocks<dim, true>(g,
-                                         N,
-                                         m,
-                                         DG,
-                                         w * s.eta,
-                                         w * c_strain,
-                                         convect ? wr * s.grad_u
-                                                 : Tensor<2, dim>(),
-                                         A.data());
-        else
-          add_velocity_blocks<dim, false>(
-            g, N, m, DG, w * s.eta, 0., Tensor<2, dim>(), A.data());
-
-        for (unsigned int cc = 0; cc < dim; ++cc)
-          for (unsigned int a = 0; a < nu; ++a)
-          {
-            const double ga  = -w * g[cc][a];
-            const double dga = newton ? w * c_pressure * DG[cc][a] : 0.;
-            for (unsigned int p = 0; p < np; ++p)
-            {
-              BT[cc][a][p] += (ga + dga) * Np[p];
-              B[cc][p][a] += ga * Np[p];
-            }
-          }
-        if (schur)
-          for (unsigned int p = 0; p < np; ++p)
-            for (unsigned int r = 0; r < np; ++r)
-            {
-              const unsigned i = ref.pressure_dof[p], j = ref.pressure_dof[r];
-              local_mass(i, j) += Np[p] * Np[r] / s.eta * w;
-              if (laplace)
-              {
-                double gg = 0.;
-                for (unsigned int d = 0; d < dim; ++d)
-                  gg += geometry.gp[q][d][p] * geometry.gp[q][d][r];
-                local_laplace(i, j) += gg / s.rho * w;
-              }
-            }
+        double inv_rho = 0., volume = 0.;
+        for (unsigned int q = 0; q < nq; ++q)
+          inv_rho += st[q].JxW / st[q].rho, volume += st[q].JxW;
+        add_open_boundary_penalty(
+          c.cell, inv_rho, volume, fe_face_values, blocks.laplace);
       }
-
-      // The blocks in the FESystem's local order.
-      for (unsigned int cc = 0; cc < dim; ++cc)
-        for (unsigned int a = 0; a < nu; ++a)
-        {
-          const unsigned int i = ref.velocity_dof[cc][a];
-          for (unsigned int d = 0; d < dim; ++d)
-            for (unsigned int b = 0; b < nu; ++b)
-              local_matrix(i, ref.velocity_dof[d][b])
-                = A[((cc * dim + d) * nu + a) * nu + b];
-          for (unsigned int p = 0; p < np; ++p)
-          {
-            local_matrix(i, ref.pressure_dof[p]) = BT[cc][a][p];
-            local_matrix(ref.pressure_dof[p], i) = B[cc][p][a];
-          }
-        }
-
-      // Open boundaries: the weak Dirichlet term of the preconditioner's
-      // Laplacian (the traction fixes the pressure there; penalty c/h with
-      // the cell's mean 1/rho), which makes it Cahouet-Chabard's and
-      // non-singular.
-      if (laplace && laplace_open_penalty > 0. && boundary.has_open_boundary()
-          && c.cell->at_boundary())
-        for (const unsigned int f : c.cell->face_indices())
-          if (c.cell->face(f)->at_boundary()
-              && boundary.is_open(c.cell->face(f)->boundary_id()))
-          {
-            fe_face_values.reinit(c.cell, f);
-            double inv_rho = 0., volume = 0.;
-            for (unsigned int q = 0; q < nq; ++q)
-              inv_rho += st[q].JxW / st[q].rho, volume += st[q].JxW;
-            const double pen = laplace_open_penalty * inv_rho / volume
-                               / c.cell->minimum_vertex_distance();
-            for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-              for (unsigned int p = 0; p < np; ++p)
-                for (unsigned int r = 0; r < np; ++r)
-                {
-                  const unsigned i = ref.pressure_dof[p],
-                                 j = ref.pressure_dof[r];
-                  local_laplace(i, j) += pen * fe_face_values.shape_value(i, q)
-                                         * fe_face_values.shape_value(j, q)
-                                         * fe_face_values.JxW(q);
-                }
-          }
 
       for (unsigned int k = 0; k < ndc; ++k)
         dof_indices[k] = c.dofs[k];
       if (c.scatter != Scatter::generic && have_csr)
-        add_matrix(cell_data, c, local_matrix, csr, nb);
+        add_matrix(cell_data, c, blocks.matrix, csr, nb);
       else
-        zero_constraints.distribute_local_to_global(local_matrix,
+        zero_constraints.distribute_local_to_global(blocks.matrix,
                                                     dof_indices,
                                                     system_matrix);
-      if (schur)
-        zero_constraints.distribute_local_to_global(local_mass,
+      if (o.schur)
+        zero_constraints.distribute_local_to_global(blocks.mass,
                                                     dof_indices,
                                                     pressure_mass);
-      if (laplace)
-        zero_constraints.distribute_local_to_global(local_laplace,
+      if (o.laplace)
+        zero_constraints.distribute_local_to_global(blocks.laplace,
                                                     dof_indices,
                                                     pressure_laplace);
     }
 
     system_matrix.compress(VectorOperation::add);
-    if (schur)
+    if (o.schur)
       pressure_mass.compress(VectorOperation::add);
-    if (laplace)
+    if (o.laplace)
       pressure_laplace.compress(VectorOperation::add);
   }
 

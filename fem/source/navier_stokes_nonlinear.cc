@@ -83,88 +83,26 @@ namespace slump::fem
                                  : Linearisation::picard);
       assembly_timer.stop();
       solve_timer.start();
-      update = 0.;
-      {
-        TimerOutput::Scope    t(timer, "linear solve");
-        LinearSolver::Request request;
-        request.first_iteration    = k == 0;
-        request.relative_tolerance = linear_solver.forcing_term(
-          k, residual, previous_residual, previous_forcing);
-        // No digits below what the nonlinear iteration asks for.
-        request.absolute_tolerance
-          = linear_solver.parameters().nonlinear_tolerance_fraction * tolerance;
-        request.laplace_scale = td.a0;
-        previous_forcing      = request.relative_tolerance;
-        previous_residual     = residual;
-        LinearSolver::Result result;
-        try
-        {
-          result = linear_solver.solve(
-            system_matrix,
-            linear_solver.needs_pressure_matrices() ? &pressure_mass : nullptr,
-            (linear_solver.needs_pressure_matrices() && !td.steady)
-              ? &pressure_laplace
-              : nullptr,
-            update,
-            system_rhs,
-            request);
-        }
-        catch (const slump::RunFailure &e)
-        {
-          std::ostringstream s;
-          s << e.what() << " (nonlinear iteration " << k << ", "
-            << (use_newton ? "Newton" : "Picard") << ", |R| = " << residual
-            << ", t = " << td.time << ")";
-          throw slump::RunFailure(s.str());
-        }
-        record.linear_iterations = result.iterations;
-        record.linear_tolerance
-          = residual > 0. ? result.tolerance / residual : 0.;
-        record.rebuilt        = result.rebuilt;
-        record.linear_setup_s = result.setup_time;
-        record.linear_solve_s = result.solve_time;
-        stats.linear_iterations += result.iterations;
-      }
+      solve_linearisation(td,
+                          k,
+                          use_newton,
+                          residual,
+                          tolerance,
+                          previous_residual,
+                          previous_forcing,
+                          record,
+                          stats);
       zero_constraints.distribute(update);
       solve_timer.stop();
 
-      base = current;
-      if (use_newton && nonlinear.line_search && nonlinear_problem)
-      {
-        // Backtracking on |R|: accept alpha when |R(U + alpha dU)| <=
-        // (1 - 1e-4 alpha) |R(U)|, halving alpha otherwise. The last
-        // residual evaluated is the accepted one (and its state the next
-        // linearisation point).
-        double alpha = 1.;
-        for (unsigned int l = 0;; ++l)
-        {
-          trial = base;
-          trial.add(alpha, update);
-          evaluation_point = trial;
-          assembly_timer.start();
-          const double r_trial = assemble_residual(evaluation_point, td);
-          assembly_timer.stop();
-          if ((std::isfinite(r_trial)
-               && r_trial <= (1. - 1e-4 * alpha) * residual)
-              || l >= nonlinear.maximum_line_search_steps)
-          {
-            residual = r_trial;
-            break;
-          }
-          alpha *= 0.5;
-        }
-        record.step_length = alpha;
-        current            = trial;
-      }
-      else
-      {
-        trial = base;
-        trial += update;
-        current = trial;
-        assembly_timer.start();
-        residual = assemble_residual(current, td);
-        assembly_timer.stop();
-      }
+      residual
+        = apply_update(td,
+                       use_newton && nonlinear.line_search && nonlinear_problem,
+                       residual,
+                       base,
+                       trial,
+                       record,
+                       assembly_timer);
       stats.history.push_back(record);
     }
 
@@ -174,6 +112,124 @@ namespace slump::fem
     stats.assembly_time  = assembly_timer.wall_time();
     stats.solve_time     = solve_timer.wall_time();
 
+    check_nonlinear_solve(stats, td, tolerance);
+    return stats;
+  }
+
+  template <int dim>
+  void
+  NavierStokesSolver<dim>::solve_linearisation(const TimeDiscretisation &td,
+                                               const unsigned int        k,
+                                               const bool   use_newton,
+                                               const double residual,
+                                               const double tolerance,
+                                               double      &previous_residual,
+                                               double      &previous_forcing,
+                                               NonlinearIterationRecord &record,
+                                               NonlinearSolveStatistics &stats)
+  {
+    // J dU = R(U) to the forcing term's relative tolerance (Eisenstat-
+    // Walker for Newton), and no digits below what the nonlinear iteration
+    // asks for.
+    update = 0.;
+    TimerOutput::Scope    t(timer, "linear solve");
+    LinearSolver::Request request;
+    request.first_iteration    = k == 0;
+    request.relative_tolerance = linear_solver.forcing_term(k,
+                                                            residual,
+                                                            previous_residual,
+                                                            previous_forcing);
+    request.absolute_tolerance
+      = linear_solver.parameters().nonlinear_tolerance_fraction * tolerance;
+    request.laplace_scale = td.a0;
+    previous_forcing      = request.relative_tolerance;
+    previous_residual     = residual;
+    LinearSolver::Result result;
+    try
+    {
+      result = linear_solver.solve(
+        system_matrix,
+        linear_solver.needs_pressure_matrices() ? &pressure_mass : nullptr,
+        (linear_solver.needs_pressure_matrices() && !td.steady)
+          ? &pressure_laplace
+          : nullptr,
+        update,
+        system_rhs,
+        request);
+    }
+    catch (const slump::RunFailure &e)
+    {
+      std::ostringstream s;
+      s << e.what() << " (nonlinear iteration " << k << ", "
+        << (use_newton ? "Newton" : "Picard") << ", |R| = " << residual
+        << ", t = " << td.time << ")";
+      throw slump::RunFailure(s.str());
+    }
+    record.linear_iterations = result.iterations;
+    record.linear_tolerance  = residual > 0. ? result.tolerance / residual : 0.;
+    record.rebuilt           = result.rebuilt;
+    record.linear_setup_s    = result.setup_time;
+    record.linear_solve_s    = result.solve_time;
+    stats.linear_iterations += result.iterations;
+  }
+
+  template <int dim>
+  double NavierStokesSolver<dim>::apply_update(const TimeDiscretisation &td,
+                                               const bool   line_search,
+                                               const double residual,
+                                               VectorType  &base,
+                                               VectorType  &trial,
+                                               NonlinearIterationRecord &record,
+                                               Timer &assembly_timer)
+  {
+    base                = current;
+    double new_residual = residual;
+    if (line_search)
+    {
+      // Backtracking on |R|: accept alpha when |R(U + alpha dU)| <=
+      // (1 - 1e-4 alpha) |R(U)|, halving alpha otherwise. The last
+      // residual evaluated is the accepted one (and its state the next
+      // linearisation point).
+      double alpha = 1.;
+      for (unsigned int l = 0;; ++l)
+      {
+        trial = base;
+        trial.add(alpha, update);
+        evaluation_point = trial;
+        assembly_timer.start();
+        const double r_trial = assemble_residual(evaluation_point, td);
+        assembly_timer.stop();
+        if ((std::isfinite(r_trial)
+             && r_trial <= (1. - 1e-4 * alpha) * residual)
+            || l >= nonlinear.maximum_line_search_steps)
+        {
+          new_residual = r_trial;
+          break;
+        }
+        alpha *= 0.5;
+      }
+      record.step_length = alpha;
+      current            = trial;
+    }
+    else
+    {
+      trial = base;
+      trial += update;
+      current = trial;
+      assembly_timer.start();
+      new_residual = assemble_residual(current, td);
+      assembly_timer.stop();
+    }
+    return new_residual;
+  }
+
+  template <int dim>
+  void NavierStokesSolver<dim>::check_nonlinear_solve(
+    const NonlinearSolveStatistics &stats,
+    const TimeDiscretisation       &td,
+    const double                    tolerance) const
+  {
+    const double residual = stats.final_residual;
     if (nonlinear.verbose)
     {
       std::ostringstream s;
@@ -211,7 +267,6 @@ namespace slump::fem
         << " at t = " << td.time;
       throw slump::RunFailure(s.str());
     }
-    return stats;
   }
 
   template NonlinearSolveStatistics

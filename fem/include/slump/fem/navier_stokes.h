@@ -26,8 +26,11 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 
 #include <slump/fem/boundary_conditions.h>
 #include <slump/fem/equations.h>
@@ -188,6 +191,52 @@ namespace slump::fem
     /// assemble_residual() (and the Schur-complement matrices for FGMRES).
     void assemble_matrix(const TimeDiscretisation &td,
                          Linearisation             linearisation);
+
+    /// One linear solve J dU = R(U) of nonlinear iteration @p k into
+    /// update, recorded in @p record and @p stats.
+    void solve_linearisation(const TimeDiscretisation &td,
+                             unsigned int              k,
+                             bool                      use_newton,
+                             double                    residual,
+                             double                    tolerance,
+                             double                   &previous_residual,
+                             double                   &previous_forcing,
+                             NonlinearIterationRecord &record,
+                             NonlinearSolveStatistics &stats);
+
+    /// current += alpha update (alpha = 1, or by backtracking when
+    /// @p line_search), and the residual there.
+    double apply_update(const TimeDiscretisation &td,
+                        bool                      line_search,
+                        double                    residual,
+                        VectorType               &base,
+                        VectorType               &trial,
+                        NonlinearIterationRecord &record,
+                        dealii::Timer            &assembly_timer);
+
+    /// The residual history (when verbose), and RunFailure for a solve that
+    /// did not converge (when asked) or a velocity that diverged.
+    void check_nonlinear_solve(const NonlinearSolveStatistics &stats,
+                               const TimeDiscretisation       &td,
+                               double                          tolerance) const;
+
+    /// The prescribed normal stress -p_0 n on the open faces of @p cell,
+    /// added to its residual and load.
+    void add_open_boundary_traction(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+      double                                                        time,
+      dealii::FEFaceValues<dim> &fe_face_values,
+      dealii::Vector<double>    &local_rhs,
+      dealii::Vector<double>    &local_load) const;
+
+    /// The weak Dirichlet term of the pressure Laplacian on the open faces
+    /// of @p cell (mean 1/rho = inv_rho / volume).
+    void add_open_boundary_penalty(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+      double                                                        inv_rho,
+      double                                                        volume,
+      dealii::FEFaceValues<dim>  &fe_face_values,
+      dealii::FullMatrix<double> &local_laplace) const;
 
     void make_constraints(double time);
 
