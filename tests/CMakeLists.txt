@@ -14,6 +14,7 @@ endif()
 if(TARGET slump_fem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
+add_subdirectory(run_safety)
 
 # The study driver (scripts/slump_study.py, on Dask) with a stand-in solver
 # (tests/scripts/fake_solver.py, known boundary H0/d = 0.45 Bond), each on a

@@ -2,6 +2,7 @@
 // of a .prm file and/or command-line flags, and a table over mu_s.
 
 #include <slump/common/application.h>
+#include <slump/common/build_info.h>
 #include <slump/common/theory_report.h>
 
 #include <iostream>
@@ -53,6 +54,10 @@ namespace
          "  --map             print the CSV of the stability-map lines\n"
          "                    H_c against l_c (Fig. 6) instead\n"
          "  --json            print every quantity as one JSON object\n"
+         "  --validate        check the file and the flags (every entry);\n"
+         "                    exit 0 or 2, nothing printed but the verdict\n"
+         "  --version         the version, build type, compiler and\n"
+         "                    instruction sets of this build\n"
          "  --print-parameters [prm|short|json|xml|latex|markdown]\n"
          "                    print every parameter with its default\n"
          "  --help            this text\n";
@@ -69,13 +74,16 @@ main(int argc, char **argv)
       std::vector<std::string> valued;
       for (const auto &f : flag_map)
         valued.push_back(f.first);
-      const auto cl = slump::CommandLine::parse(argc,
-                                                argv,
-                                                valued,
-                                                {"table", "json", "map"});
+      const auto cl = slump::CommandLine::parse(
+        argc, argv, valued, {"table", "json", "map", "validate", "version"});
       if (cl.help)
       {
         print_help();
+        return 0;
+      }
+      if (cl.has_flag("version"))
+      {
+        slump::BuildInfo::print(std::cout, "slump-theory");
         return 0;
       }
       dealii::ParameterHandler prm;
@@ -104,6 +112,13 @@ main(int argc, char **argv)
       }
       slump::TheoryReport report;
       report.parse_parameters(prm);
+      if (cl.has_flag("validate"))
+      {
+        std::cout << (cl.parameter_file.empty() ? std::string("the flags")
+                                                : cl.parameter_file)
+                  << ": valid\n";
+        return 0;
+      }
       if (cl.has_flag("table"))
         report.write_table(std::cout);
       else if (cl.has_flag("map"))

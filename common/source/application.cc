@@ -2,11 +2,14 @@
 
 #include <slump/common/application.h>
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <regex>
 #include <sstream>
+#include <utility>
 
 namespace slump
 {
@@ -97,26 +100,59 @@ namespace slump
     return std::find(flags.begin(), flags.end(), name) != flags.end();
   }
 
+  namespace
+  {
+    // This process's rank in MPI_COMM_WORLD (0 without MPI) and the number
+    // of ranks.
+    std::pair<int, int> world_rank()
+    {
+      int initialized = 0, finalized = 0;
+      MPI_Initialized(&initialized);
+      MPI_Finalized(&finalized);
+      if (!initialized || finalized)
+        return {0, 1};
+      int rank = 0, size = 1;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+      return {rank, size};
+    }
+  } // namespace
+
   int run_program(const std::string &program, const std::function<int()> &body)
   {
+    // Bad input and a failed run are found by every rank together (the
+    // checks are collective): rank 0 reports them, once. Any other error
+    // may be one rank's own: each rank reports it.
+    const auto [rank, size] = world_rank();
+    auto report             = [&, rank = rank](const std::string &message)
+    {
+      if (rank == 0)
+        std::cerr << program << ": error: " << message << std::endl;
+    };
     try
     {
       return body();
     }
     catch (const BadInput &e)
     {
-      std::cerr << program << ": error: " << locate_entry_message(e.what())
-                << std::endl;
+      report(locate_entry_message(e.what()));
       return exit_bad_input;
     }
     catch (const std::invalid_argument &e)
     {
-      std::cerr << program << ": error: " << e.what() << std::endl;
+      report(e.what());
       return exit_bad_input;
+    }
+    catch (const RunFailure &e)
+    {
+      report(e.what());
+      return exit_failure;
     }
     catch (const std::exception &e)
     {
-      std::cerr << program << ": error: " << describe_exception(e) << std::endl;
+      std::cerr << program << ": error: "
+                << (size > 1 ? "rank " + std::to_string(rank) + ": " : "")
+                << describe_exception(e) << std::endl;
       return exit_failure;
     }
     catch (...)

@@ -1,6 +1,8 @@
 #include <slump/common/application.h>
 #include <slump/common/parameter_file.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -25,18 +27,39 @@ namespace slump
       return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
     }
 
+    // An include's file: as written, then next to the including file.
+    std::string include_path(const std::string &name,
+                             const std::string &including_file)
+    {
+      if (std::ifstream(name))
+        return name;
+      const auto slash = including_file.rfind('/');
+      return slash == std::string::npos
+               ? name
+               : including_file.substr(0, slash + 1) + name;
+    }
+
+    // The file's identity for the cycle check (its canonical path).
+    std::string identity_of(const std::string &file_name)
+    {
+      std::error_code error;
+      const auto      p = std::filesystem::canonical(file_name, error);
+      return error ? file_name : p.string();
+    }
+
     // A light reader of the ParameterHandler syntax (subsection / end /
-    // set / include, '#' comments, '\' continuations) that only records
-    // where each entry is set; ParameterHandler itself does the parsing
-    // and reports the syntax errors. An include is looked up as written,
-    // then next to the including file.
+    // set / include, '#' comments, '\' continuations) that records where
+    // each entry is set and refuses include cycles (ParameterHandler would
+    // recurse without end); ParameterHandler itself does the parsing and
+    // reports the syntax errors.
     void record_locations(const std::string        &file_name,
                           std::vector<std::string> &sections,
-                          const unsigned int        depth)
+                          std::vector<std::string> &open_files)
     {
       std::ifstream in(file_name);
-      if (!in || depth > 16)
+      if (!in)
         return;
+      open_files.push_back(identity_of(file_name));
       std::string  line, joined;
       unsigned int number = 0, first = 0;
       while (std::getline(in, line))
@@ -83,16 +106,29 @@ namespace slump
         else if (starts("include"))
         {
           const std::string name = trim(line.substr(7));
-          std::string       path = name;
-          if (!std::ifstream(path))
-          {
-            const auto slash = file_name.rfind('/');
-            if (slash != std::string::npos)
-              path = file_name.substr(0, slash + 1) + name;
-          }
-          record_locations(path, sections, depth + 1);
+          const std::string path = include_path(name, file_name);
+          const std::string where
+            = file_name + ":" + std::to_string(first) + ": include " + name;
+          if (std::find(open_files.begin(), open_files.end(), identity_of(path))
+              != open_files.end())
+            throw BadInput(
+              where + ": an include cycle (the file includes itself"
+              + (identity_of(path) == open_files.back() ? ""
+                                                        : " through " + path)
+              + ")");
+          if (open_files.size() > 32)
+            throw BadInput(where + ": includes nested deeper than 32 files");
+          record_locations(path, sections, open_files);
         }
       }
+      open_files.pop_back();
+    }
+
+    void read_locations(const std::string &file_name)
+    {
+      entry_locations().clear();
+      std::vector<std::string> sections, open_files;
+      record_locations(file_name, sections, open_files);
     }
   } // namespace
 
@@ -114,20 +150,21 @@ namespace slump
     return best.empty() ? message : entry_locations().at(best) + ": " + message;
   }
 
+  void check_parameter_file(const std::string &file_name)
+  {
+    std::error_code error;
+    if (std::filesystem::is_directory(file_name, error))
+      throw BadInput("parameter file '" + file_name + "' is a directory");
+    if (!std::ifstream(file_name))
+      throw BadInput("cannot open parameter file '" + file_name + "'");
+    read_locations(file_name);
+  }
+
   void parse_parameter_file(dealii::ParameterHandler &prm,
                             const std::string        &file_name,
                             const RemovedEntries     &removed)
   {
-    {
-      std::ifstream probe(file_name);
-      if (!probe)
-        throw BadInput("cannot open parameter file '" + file_name + "'");
-    }
-    entry_locations().clear();
-    {
-      std::vector<std::string> sections;
-      record_locations(file_name, sections, 0);
-    }
+    check_parameter_file(file_name);
     for (const auto &[path, where] : entry_locations())
     {
       const auto r = removed.find(path);
@@ -158,12 +195,18 @@ namespace slump
   std::vector<std::pair<std::string, std::string>>
   entries_of(const dealii::ParameterHandler &prm)
   {
-    // deal.II's ShortPRM text: "subsection NAME", "set ENTRY = VALUE", "end".
     std::ostringstream text;
     prm.print_parameters(text, dealii::ParameterHandler::ShortPRM);
+    return entries_of_text(text.str());
+  }
+
+  std::vector<std::pair<std::string, std::string>>
+  entries_of_text(const std::string &text)
+  {
+    // deal.II's ShortPRM text: "subsection NAME", "set ENTRY = VALUE", "end".
     std::vector<std::pair<std::string, std::string>> entries;
     std::vector<std::string>                         sections;
-    std::istringstream                               in(text.str());
+    std::istringstream                               in(text);
     std::string                                      line;
     while (std::getline(in, line))
     {

@@ -13,7 +13,7 @@ namespace slump
       last_signal = s;
     }
 
-    struct sigaction previous_int, previous_term;
+    struct sigaction previous_int, previous_term, previous_usr1;
   } // namespace
 
   SignalGuard::SignalGuard()
@@ -26,12 +26,17 @@ namespace slump
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, &previous_int);
     sigaction(SIGTERM, &action, &previous_term);
+    // mpirun (Open MPI) kills the ranks when it gets SIGTERM or SIGINT
+    // itself (and exits 1), but forwards SIGUSR1 to them: `kill -USR1` of
+    // mpirun interrupts an MPI run as SIGTERM interrupts a serial one.
+    sigaction(SIGUSR1, &action, &previous_usr1);
   }
 
   SignalGuard::~SignalGuard()
   {
     sigaction(SIGINT, &previous_int, nullptr);
     sigaction(SIGTERM, &previous_term, nullptr);
+    sigaction(SIGUSR1, &previous_usr1, nullptr);
   }
 
   int SignalGuard::received() const

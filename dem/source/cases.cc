@@ -9,9 +9,16 @@
 
 #include <algorithm>
 #include <iostream>
+#include <sstream>
 
 namespace slump::dem
 {
+  namespace
+  {
+    // Peak resident memory per grain of a run (see check_case()).
+    constexpr double bytes_per_grain = 1500.;
+  } // namespace
+
   void declare_parameters(dealii::ParameterHandler &prm)
   {
     RunParameters::declare_parameters(prm);
@@ -19,6 +26,46 @@ namespace slump::dem
     prm.enter_subsection("Checkpoint");
     slump::ResumePolicy::declare_parameters(prm);
     prm.leave_subsection();
+    prm.enter_subsection("Output");
+    slump::RunContext::declare_overwrite(prm);
+    prm.leave_subsection();
+    slump::ResourceLimits::declare_parameters(prm);
+  }
+
+  slump::ResourceEstimate check_case(dealii::ParameterHandler &prm,
+                                     const RunParameters      &p)
+  {
+    double      grains = p.rain_box.n_disks;
+    std::string driven_by
+      = "Rain box/Number of disks = " + std::to_string(p.rain_box.n_disks);
+    if (p.case_name == "column")
+    {
+      ColumnParameters column;
+      try
+      {
+        column.parse_parameters(prm);
+      }
+      catch (const std::invalid_argument &e)
+      {
+        throw slump::BadInput(e.what());
+      }
+      grains = ColumnExperiment::grains_to_rain(column, p.rain_box);
+      std::ostringstream d;
+      d << "Column/Height = " << column.height_over_d
+        << ", Column/Half width = " << column.half_width_over_d;
+      driven_by = d.str();
+    }
+    // Per grain rained: the disks' arrays, the cell lists of the
+    // detection, its contacts with their packed blocks, warm-start
+    // impulses and partition, and the growth of std::vector. Measured peak
+    // resident memory of columns of 920 and 9,200 grains rained (H0 = 20 d
+    // and 200 d, R0 = 10 d): 156 and 166 MB, i.e. about 1.1 kB a grain on
+    // top of the program's 155 MB (its libraries); 1.5 kB is taken.
+    slump::ResourceEstimate e;
+    e.counts    = {{"grains", grains}};
+    e.bytes     = grains * bytes_per_grain + 160e6;
+    e.driven_by = driven_by;
+    return e;
   }
 
   slump::Fingerprint fingerprint(const dealii::ParameterHandler &prm)
@@ -26,6 +73,7 @@ namespace slump::dem
     return slump::Fingerprint::of(prm,
                                   {"Output/",
                                    "Checkpoint/",
+                                   "Resources/",
                                    "Solver/Threads",
                                    "Solver/Kernel",
                                    "Column/Preparation file",

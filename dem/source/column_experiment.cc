@@ -155,14 +155,21 @@ namespace slump::dem
       , grains(g)
       , log(out)
   {
-    d_mean = 0.5 * (grains.min_diameter + grains.max_diameter);
-    width  = 2. * prm.half_width_over_d * d_mean;
+    d_mean         = 0.5 * (grains.min_diameter + grains.max_diameter);
+    width          = 2. * prm.half_width_over_d * d_mean;
+    grains.width   = width;
+    grains.n_disks = unsigned(grains_to_rain(column, g));
+  }
+
+  double ColumnExperiment::grains_to_rain(const ColumnParameters  &column,
+                                          const RainBoxParameters &g)
+  {
+    const double d_mean = 0.5 * (g.min_diameter + g.max_diameter);
+    const double width  = 2. * column.half_width_over_d * d_mean;
     // Mean disk area for diameters uniform in [a, b]: pi/4 (a^2+ab+b^2)/3.
-    const double a = grains.min_diameter, b = grains.max_diameter;
+    const double a = g.min_diameter, b = g.max_diameter;
     const double area = M_PI / 4. * (a * a + a * b + b * b) / 3.;
-    grains.width      = width;
-    grains.n_disks    = unsigned(
-      std::ceil(1.15 * 0.8 * width * prm.height_over_d * d_mean / area));
+    return std::ceil(1.15 * 0.8 * width * column.height_over_d * d_mean / area);
   }
 
   RainBoxParameters ColumnExperiment::preparation() const

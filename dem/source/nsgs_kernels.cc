@@ -87,6 +87,15 @@ namespace slump::dem
     return list;
   }
 
+  std::vector<Kernel> built_kernels()
+  {
+    std::vector<Kernel> list;
+    for (const Kernel k : {Kernel::avx512, Kernel::avx2, Kernel::scalar})
+      if (built_with(k))
+        list.push_back(k);
+    return list;
+  }
+
   Kernel resolve_kernel(const Kernel requested)
   {
     std::string entry = "Solver/Kernel";

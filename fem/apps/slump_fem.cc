@@ -5,6 +5,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <slump/common/application.h>
+#include <slump/common/build_info.h>
 #include <slump/common/run_context.h>
 #include <slump/fem/continuum_problem.h>
 
@@ -17,6 +18,7 @@ namespace
     std::cout
       << "Usage: slump-fem [--print-parameters [prm|short|json|xml|latex|"
          "markdown]] FILE.prm\n"
+         "       slump-fem --validate FILE.prm\n"
          "       mpirun -np N slump-fem FILE.prm\n\n"
          "Incompressible Navier-Stokes with the regularised cohesive mu(I)\n"
          "rheology (Taylor-Hood Q2-Q1, BDF2, Picard/Newton, MUMPS or\n"
@@ -28,6 +30,12 @@ namespace
          "  --print-parameters FORMAT  every parameter of the case with its\n"
          "                             default and documentation (give the\n"
          "                             file for its case and dimension)\n"
+         "  --validate                 check the file (every entry, the\n"
+         "                             output directory) and print the\n"
+         "                             estimated cells, unknowns and memory;\n"
+         "                             exit 0 or 2, nothing written\n"
+         "  --version                  the version, build type, compiler and\n"
+         "                             instruction sets of this build\n"
          "  --help                     this text\n"
          "Exit codes: 0 success, 2 bad input, 3 divergence / solver failure,\n"
          "4 interrupted (a checkpoint is written first; running the same\n"
@@ -54,12 +62,33 @@ namespace
     slump::parse_parameter_file(prm,
                                 cl.parameter_file,
                                 Problem::removed_entries());
-    Problem                 problem(prm);
+    Problem problem(prm);
+    if (cl.has_flag("validate"))
+    {
+      slump::RunContext::check_output_directory(prm,
+                                                problem.output_directory(),
+                                                "Output/Directory",
+                                                problem.fingerprint(prm),
+                                                MPI_COMM_WORLD);
+      const auto estimate = problem.estimate_resources();
+      if (root)
+      {
+        std::cout << cl.parameter_file << ": " << selection.problem << ", "
+                  << dim << "-D\n";
+        slump::print_estimate(std::cout, estimate);
+      }
+      problem.check_resources();
+      if (root)
+        std::cout << cl.parameter_file << ": valid\n";
+      return 0;
+    }
+    problem.check_resources();
     const slump::RunContext context("slump-fem",
                                     cl.parameter_file,
                                     prm,
                                     problem.output_directory(),
                                     "Output/Directory",
+                                    problem.fingerprint(prm),
                                     MPI_COMM_WORLD);
     return problem.run(context);
   }
@@ -77,13 +106,18 @@ main(int argc, char **argv)
     "slump-fem",
     [&]()
     {
-      const auto cl = slump::CommandLine::parse(argc, argv, {});
-      if (cl.help)
+      const auto cl
+        = slump::CommandLine::parse(argc, argv, {}, {"validate", "version"});
+      if (cl.help || cl.has_flag("version"))
       {
-        if (root)
+        if (root && cl.help)
           print_help();
+        else if (root)
+          slump::BuildInfo::print(std::cout, "slump-fem");
         return 0;
       }
+      if (!cl.parameter_file.empty())
+        slump::check_parameter_file(cl.parameter_file);
       const unsigned int dim
         = cl.parameter_file.empty()
             ? 2

@@ -7,6 +7,7 @@
 #include <slump/fem/column_case.h>
 #include <slump/fem/continuum_problem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -134,6 +135,35 @@ namespace slump::fem
       Point<dim>(0., 0.),
       Point<dim>(geometry.domain_length, geometry.domain_height),
       true);
+  }
+
+  template <int dim> double ColumnCase<dim>::estimated_cells() const
+  {
+    // The finest cells (side h) cover the granular phase (its area R0 H0
+    // is conserved) and a band of Band width cells on the air side of an
+    // interface no longer than L_D + H0 (the slumped deposit's free
+    // surface); the rest of the air is at the minimum level. A third more
+    // for the cells of the transitions between levels (2:1 balance).
+    const double L = geometry.domain_length, H = geometry.domain_height;
+    const double h
+      = L / (geometry.repetitions_x * std::pow(2., refinement.maximum_level));
+    const double coarse
+      = double(geometry.repetitions_x) * geometry.repetitions_y;
+    const double granular
+      = refinement.refine_granular_phase
+          ? geometry.column_width * geometry.column_height / (h * h)
+          : 0.;
+    const double band
+      = (L + geometry.column_height) / h * (2. * refinement.band_width + 2.);
+    const double air = coarse * std::pow(4., refinement.minimum_level);
+    return std::min(4. / 3. * (granular + band + air),
+                    L * H / (h * h) * 4. / 3.);
+  }
+
+  template <int dim> std::string ColumnCase<dim>::resolution_entries() const
+  {
+    return "Mesh refinement/Maximum level = "
+           + std::to_string(refinement.maximum_level);
   }
 
   template <int dim> void ColumnCase<dim>::attach_fields()

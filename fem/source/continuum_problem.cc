@@ -54,6 +54,7 @@ namespace slump::fem
                       Patterns::Double(0.),
                       "Write the fields every this much simulated time "
                       "(0: only the initial and the final state).");
+    slump::RunContext::declare_overwrite(prm);
     prm.leave_subsection();
   }
 
@@ -104,6 +105,7 @@ namespace slump::fem
     LinearSolverParameters::declare_parameters(prm);
     CheckpointParameters::declare_parameters(prm);
     RunOutputParameters::declare_parameters(prm);
+    slump::ResourceLimits::declare_parameters(prm);
     entry.declare_parameters(prm);
     prm.set("Problem", case_name);
   }
@@ -161,6 +163,7 @@ namespace slump::fem
     linear.parse_parameters(prm);
     checkpoint_parameters.parse_parameters(prm);
     output.parse_parameters(prm);
+    limits.parse_parameters(prm);
     problem_case = find_case<dim>(prm.get("Problem")).create();
     problem_case->initialize(*this);
     problem_case->parse_parameters(prm);
@@ -168,6 +171,8 @@ namespace slump::fem
     outside_fingerprint = {"Case name",
                            "Checkpoint/",
                            "Output/Directory",
+                           "Output/Overwrite",
+                           "Resources/",
                            "Output/Write fields",
                            "Output/Field interval",
                            "Nonlinear solver/Verbose"};
@@ -240,8 +245,9 @@ namespace slump::fem
     problem_case->attach_fields();
     state.time = state.dt_old = state.next_field_time = 0.;
     state.step                                        = 0;
-    resumed_run = c == 0 && problem_case->n_cycles() == 1
-                  && checkpoint_parameters.resume && checkpoint->exists(comm);
+    resumed_run
+      = c == 0 && problem_case->n_cycles() == 1 && checkpoint_parameters.resume
+        && !context->replaced_other_results() && checkpoint->exists(comm);
     if (resumed_run)
     {
       TimerOutput::Scope scope(timer, "checkpoint");
@@ -359,7 +365,41 @@ namespace slump::fem
   template <int dim>
   slump::Fingerprint ContinuumProblem<dim>::fingerprint() const
   {
-    return slump::Fingerprint::of(context->parameters(), outside_fingerprint);
+    return fingerprint(context->parameters());
+  }
+
+  template <int dim>
+  slump::Fingerprint
+  ContinuumProblem<dim>::fingerprint(const ParameterHandler &prm) const
+  {
+    return slump::Fingerprint::of(prm, outside_fingerprint);
+  }
+
+  template <int dim>
+  slump::ResourceEstimate ContinuumProblem<dim>::estimate_resources() const
+  {
+    // Per cell: Taylor-Hood Q2-Q1 has about (2^dim dim + 1) velocity and
+    // pressure unknowns per cell on a fine mesh (Q2 has 2^dim nodes per
+    // cell, Q1 one), the case's fields (a Q2 level set) 2^dim more. Per
+    // unknown: the sparse rows of the coupled matrix (about 30 (2-D) or 80
+    // (3-D) entries of 12 bytes), the vectors of BDF2 and the nonlinear
+    // loop, and the direct solver's factors (fill of a nested-dissection
+    // ordering: about 5 times the matrix in 2-D, 20 in 3-D); with the mesh
+    // (about 1 KiB a cell for p4est, deal.II's cells and DoF indices).
+    const double cells    = problem_case->estimated_cells();
+    const double unknowns = cells * ((1 << dim) * (dim + 1) + 1);
+    const double per_unknown
+      = dim == 2 ? 30. * 12. * 6. + 200. : 80. * 12. * 21. + 400.;
+    slump::ResourceEstimate e;
+    e.counts = {{"cells", cells}, {"unknowns (degrees of freedom)", unknowns}};
+    e.bytes  = unknowns * per_unknown + cells * 1024. + 200e6;
+    e.driven_by = problem_case->resolution_entries();
+    return e;
+  }
+
+  template <int dim> void ContinuumProblem<dim>::check_resources() const
+  {
+    limits.check(estimate_resources());
   }
 
   template <int dim> bool ContinuumProblem<dim>::can_checkpoint() const

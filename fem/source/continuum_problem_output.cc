@@ -2,6 +2,7 @@
 // nonlinear.csv), the fields, the final outputs and summary.json.
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 
 #include <slump/fem/continuum_problem.h>
 
@@ -192,6 +193,10 @@ namespace slump::fem
     summary.set("n_dofs", (unsigned long)flow->n_dofs());
     summary.set("dimension", dim);
     summary.set("mpi_ranks", int(Utilities::MPI::n_mpi_processes(comm)));
+    summary.set("threads_per_rank",
+                static_cast<unsigned long>(MultithreadInfo::n_threads()));
+    // deal.II's vectorised kernels (VectorizedArray) of this build.
+    summary.set("vectorization_bits", DEAL_II_VECTORIZATION_WIDTH_IN_BITS);
     summary.set("resumed", resumed_run);
     summary.set("linear_solver",
                 linear.type == LinearSolverParameters::Type::direct

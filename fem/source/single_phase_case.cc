@@ -4,6 +4,7 @@
 #include <slump/fem/functions.h>
 #include <slump/fem/single_phase_case.h>
 
+#include <cmath>
 #include <iostream>
 #include <limits>
 
@@ -104,6 +105,22 @@ namespace slump::fem
     parallel::distributed::Triangulation<dim> &tria)
   {
     geometry.create_coarse_mesh(tria);
+  }
+
+  template <int dim> double SinglePhaseCase<dim>::estimated_cells() const
+  {
+    // The box, refined globally.
+    double cells = 1.;
+    for (const unsigned int r : geometry.repetitions)
+      cells *= r;
+    return cells * std::pow(2., double(dim * geometry.global_refinements));
+  }
+
+  template <int dim>
+  std::string SinglePhaseCase<dim>::resolution_entries() const
+  {
+    return "Geometry/Global refinements = "
+           + std::to_string(geometry.global_refinements);
   }
 
   template <int dim>

@@ -21,7 +21,14 @@ namespace slump
   /// what to write instead ("Material model/mu(I)/Static friction").
   using RemovedEntries = std::map<std::string, std::string>;
 
-  /// Parse `file_name` into prm. Throws BadInput with a one-line message
+  /// Check that @p file_name is a readable regular file and that its
+  /// includes (followed as parse_parameter_file() follows them) form no
+  /// cycle: throws BadInput ("FILE:LINE: include of 'NAME' ...") for a
+  /// file that includes itself, directly or through others.
+  void check_parameter_file(const std::string &file_name);
+
+  /// Parse `file_name` into prm (after check_parameter_file()). Throws BadInput
+  /// with a one-line message
   /// ("FILE:LINE: ...") for a missing file, an undeclared entry, a value of
   /// the wrong type or a malformed line, and for an entry of @p removed
   /// (naming its replacement). Entries not in the file keep their defaults.
@@ -46,6 +53,11 @@ namespace slump
   /// pairs in the order ParameterHandler prints them.
   std::vector<std::pair<std::string, std::string>>
   entries_of(const dealii::ParameterHandler &prm);
+
+  /// The same pairs read from a parameter file's text in deal.II's short
+  /// form ("subsection", "set ENTRY = VALUE", "end"; e.g. original.prm).
+  std::vector<std::pair<std::string, std::string>>
+  entries_of_text(const std::string &text);
 
   /// Write all parameters with their defaults and documentation in `format`:
   /// prm, json, xml, markdown (deal.II's ShortPRM without docs for

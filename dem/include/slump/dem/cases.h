@@ -8,6 +8,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <slump/common/fingerprint.h>
+#include <slump/common/resources.h>
 #include <slump/common/run_context.h>
 
 #include <slump/dem/run_parameters.h>
@@ -24,6 +25,11 @@ namespace slump::dem
   /// checkpoint and the plot entries, the preparation file and the thread
   /// count (the same result bit for bit).
   slump::Fingerprint fingerprint(const dealii::ParameterHandler &prm);
+
+  /// Check the case's own entries (the column's, before anything is
+  /// written) and estimate the grains and the memory of the run.
+  slump::ResourceEstimate check_case(dealii::ParameterHandler &prm,
+                                     const RunParameters      &parameters);
 
   /// Run the case of @p parameters (read from @p prm); returns the exit
   /// code (0, or slump::exit_interrupted after SIGINT/SIGTERM). Throws

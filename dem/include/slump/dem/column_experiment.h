@@ -77,6 +77,11 @@ namespace slump::dem
                      const RainBoxParameters &grains,
                      std::ostream            &log);
 
+    /// The number of grains that rain box holds (a double: an absurd
+    /// column is refused by its memory estimate, not wrapped around).
+    static double grains_to_rain(const ColumnParameters  &column,
+                                 const RainBoxParameters &grains);
+
     RainBoxParameters preparation() const;
 
     /// After every step: advance the phases; true when the experiment is

@@ -50,6 +50,9 @@ namespace slump::dem
   /// The kernels available here, fastest first (scalar last).
   std::vector<Kernel> available_kernels();
 
+  /// The kernels this build has (whether or not this processor runs them).
+  std::vector<Kernel> built_kernels();
+
   /// The kernel a run with Solver/Kernel = requested uses: requested itself,
   /// or for automatic SLUMP_DEM_KERNEL if set, else the fastest available.
   /// Throws std::invalid_argument naming Solver/Kernel (or the environment

@@ -66,6 +66,15 @@ namespace slump::fem
 
     virtual const MaterialModel<dim> &material_model() const = 0;
 
+    /// The number of active cells of the finest mesh the run will have
+    /// (an estimate from the parameters alone, before any mesh is made:
+    /// the memory limit and --validate).
+    virtual double estimated_cells() const = 0;
+
+    /// The entries that set the mesh's size, "PATH = VALUE, ..." (named by
+    /// a run refused for its memory).
+    virtual std::string resolution_entries() const = 0;
+
     /// The flow solver exists: make the case's own fields and hook them
     /// into the flow (the phase of a two-phase material).
     virtual void attach_fields()

@@ -32,6 +32,7 @@
 
 #include <slump/common/fingerprint.h>
 #include <slump/common/parameter_file.h>
+#include <slump/common/resources.h>
 #include <slump/common/run_context.h>
 #include <slump/common/run_io.h>
 #include <slump/common/signal_guard.h>
@@ -93,6 +94,19 @@ namespace slump::fem
     {
       return output.directory;
     }
+
+    /// The input's fingerprint: every entry of @p prm but the run-control
+    /// ones (output, checkpoint, resources, the case's own): what a
+    /// checkpoint and the output directory's original.prm are compared
+    /// with.
+    slump::Fingerprint fingerprint(const dealii::ParameterHandler &prm) const;
+
+    /// Cells, unknowns and memory of the run at its finest mesh.
+    slump::ResourceEstimate estimate_resources() const;
+
+    /// Throws BadInput when the estimate exceeds Resources/Maximum memory
+    /// fraction of the machine's memory.
+    void check_resources() const;
 
     /// Run (or resume) the case; returns the exit code (0, or
     /// slump::exit_interrupted after SIGINT/SIGTERM).
@@ -184,6 +198,7 @@ namespace slump::fem
     LinearSolverParameters              linear;
     CheckpointParameters                checkpoint_parameters;
     RunOutputParameters                 output;
+    slump::ResourceLimits               limits;
     std::vector<std::string>            outside_fingerprint;
 
     const slump::RunContext                          *context = nullptr;

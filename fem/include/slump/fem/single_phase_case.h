@@ -33,6 +33,8 @@ namespace slump::fem
 
     void create_coarse_mesh(
       dealii::parallel::distributed::Triangulation<dim> &tria) override;
+    double                    estimated_cells() const override;
+    std::string               resolution_entries() const override;
     const MaterialModel<dim> &material_model() const override
     {
       return *material;
