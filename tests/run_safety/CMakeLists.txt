@@ -116,7 +116,7 @@ if(TARGET slump-dem)
   file(WRITE ${RS_PRM}/dem_tall.prm "${dem_column}subsection Column\n  set Height = 1e5\n  set Half width = 5e4\nend\nsubsection Output\n  set Directory = ${RS_OUT}/dem_tall\nend\n")
   add_test(NAME run_safety.memory.dem_tall
     COMMAND ${RS_FAIL} --code 2 --no-file ${RS_OUT}/dem_tall
-      "dem_tall.prm:3: Column/Height = 1e\\+05, Column/Half width = 50000: the run would need about .* more than Resources/Maximum memory fraction = 0.8"
+      "dem_tall.prm:3: Column/Height = 100000, Column/Half width = 50000: the run would need about .* more than Resources/Maximum memory fraction = 0.8"
       -- $<TARGET_FILE:slump-dem> ${RS_PRM}/dem_tall.prm)
   add_test(NAME run_safety.provenance.dem
     COMMAND ${RS_CHECK} provenance $<TARGET_FILE:slump-dem>
