@@ -165,18 +165,25 @@ namespace slump::dem
       , grains(g)
       , log(out)
   {
-    d_mean = 0.5 * (grains.min_diameter + grains.max_diameter);
-    width  = 2. * prm.half_width_over_d * d_mean;
-    // Mean disk area for diameters uniform in [a, b]: pi/4 (a^2+ab+b^2)/3.
-    const double a = grains.min_diameter, b = grains.max_diameter;
-    const double area = M_PI / 4. * (a * a + a * b + b * b) / 3.;
-    grains.width      = width;
-    grains.n_disks    = unsigned(
-      std::ceil(1.15 * 0.8 * width * prm.height_over_d * d_mean / area));
+    d_mean         = 0.5 * (grains.min_diameter + grains.max_diameter);
+    width          = 2. * prm.half_width_over_d * d_mean;
+    grains.width   = width;
+    grains.n_disks = unsigned(grains_to_rain(column, g));
     // A rough floor reaches beyond the runout of a column of aspect ratio
     // a = H0/R0 <= 3 on either side (R_inf - R0 ~ 1.2 a R0 = 1.2 H0 for 2-D
     // columns, Lajeunesse et al. 2005).
     grains.floor_extension = 2. * prm.height_over_d * d_mean;
+  }
+
+  double ColumnExperiment::grains_to_rain(const ColumnParameters  &column,
+                                          const RainBoxParameters &g)
+  {
+    const double d_mean = 0.5 * (g.min_diameter + g.max_diameter);
+    const double width  = 2. * column.half_width_over_d * d_mean;
+    // Mean disk area for diameters uniform in [a, b]: pi/4 (a^2+ab+b^2)/3.
+    const double a = g.min_diameter, b = g.max_diameter;
+    const double area = M_PI / 4. * (a * a + a * b + b * b) / 3.;
+    return std::ceil(1.15 * 0.8 * width * column.height_over_d * d_mean / area);
   }
 
   ContactLaw ColumnExperiment::preparation_law(const ContactLaw &law)
