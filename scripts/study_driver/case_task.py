@@ -10,9 +10,10 @@ case.prm, input.prm and case.json, runs the solver as a subprocess in the
 case directory and records how it ended. The solver:
 - runs in its own session, so a Ctrl-C at the terminal reaches the driver
   only, and the driver decides what stops;
-- gets SIGTERM when the study is stopped (a Dask Event), when the case's
-  Timeout passes, or when the worker process dies (PR_SET_PDEATHSIG): it
-  then writes its checkpoint and exits 4, and the next attempt resumes;
+- gets SIGTERM (SIGUSR1 under mpirun, which forwards only that) when the
+  study is stopped (a Dask Event), when the case's Timeout passes, or when
+  the worker process dies (PR_SET_PDEATHSIG): it then writes its
+  checkpoint and exits 4, and the next attempt resumes;
 - inherits the case's lock, so no other attempt enters the directory
   until it has exited, even if the worker that started it is gone.
 
@@ -38,13 +39,23 @@ KILL_AFTER_S = 300.0    # SIGKILL a solver that has not exited by then
 PR_SET_PDEATHSIG = 1
 
 
-def _die_with_parent(parent_pid):
-    """preexec_fn: SIGTERM to the solver when the worker thread that started
-    it dies (the worker process is killed), as if the study stopped."""
+def _stop_signal(command):
+    """The signal that makes the solver checkpoint and exit 4: SIGTERM, or
+    SIGUSR1 under mpirun (Open MPI kills its ranks on SIGTERM, but forwards
+    SIGUSR1 to them, and the solvers take it as SIGTERM)."""
+    launcher = os.path.basename(command[0]) if command else ""
+    return signal.SIGUSR1 if launcher in ("mpirun", "mpiexec") \
+        else signal.SIGTERM
+
+
+def _die_with_parent(parent_pid, stop_signal):
+    """preexec_fn: the stop signal to the solver when the worker thread that
+    started it dies (the worker process is killed), as if the study
+    stopped."""
     libc = ctypes.CDLL(None, use_errno=True)
 
     def preexec():
-        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc.prctl(PR_SET_PDEATHSIG, stop_signal)
         if os.getppid() != parent_pid:
             os._exit(4)
     return preexec
@@ -202,7 +213,8 @@ def _run_solver(spec, log_path, lock_fd, stop):
                                 stderr=subprocess.STDOUT, env=env,
                                 stdin=subprocess.DEVNULL,
                                 start_new_session=True, pass_fds=(lock_fd,),
-                                preexec_fn=_die_with_parent(os.getpid()))
+                                preexec_fn=_die_with_parent(
+                                    os.getpid(), _stop_signal(command)))
         exited = _exit_watch(proc)
         while True:
             if exited(POLL_S):
@@ -215,7 +227,7 @@ def _run_solver(spec, log_path, lock_fd, stop):
                 elif stop is not None and stop.is_set():
                     stopped = "study stopped"
                 if stopped:
-                    proc.send_signal(signal.SIGTERM)
+                    proc.send_signal(_stop_signal(command))
                     killed_at = now + KILL_AFTER_S
             elif now > killed_at:
                 proc.kill()
