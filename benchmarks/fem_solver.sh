@@ -2,7 +2,7 @@
 # Benchmark of the continuum solver core (not part of ctest): the
 # variable-viscosity Stokes/Oseen problem of benchmarks/fem_stokes_contrast.prm
 # (5 BDF steps, viscosity contrast 1e5, Newton) at 17.9k DoFs (the size of
-# numerics.md's yardstick) and 98k DoFs, with the direct (MUMPS) and the
+# the reference codes' yardstick) and 98k DoFs, with the direct (MUMPS) and the
 # iterative (FGMRES + AMG / Cahouet-Chabard) solver, serial and on 2 MPI
 # ranks. Per run it prints DoFs, nonlinear and linear iterations, assembly
 # and solve time per step, and the linear solves split into
@@ -20,7 +20,7 @@
 #                    at each step's first iteration: the yardstick's setting
 #                    (cold = built AMG + 1e-6 reduction; warm = from the
 #                    previous iterate to the nonlinear tolerance);
-#   fgmres-previous  the settings before issue 3's changes (AMG rebuilt per
+#   fgmres-previous  the settings before the solver rework of 13 Dec 2026 (AMG rebuilt per
 #                    solve, 1e-6 for every solve, no open-boundary term in
 #                    the Schur-complement Laplacian), for comparison under
 #                    the same machine load. Not bitwise the old code: its

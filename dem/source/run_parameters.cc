@@ -105,7 +105,7 @@ namespace slump::dem
                       "friction from the normal force without its cohesive "
                       "contribution (LMGC90; reproduces the paper's "
                       "boundary, doc/dem.md); paper: |r_t| <= mu max(r_n, "
-                      "0), numerics.md's reading, no friction in tension.");
+                      "0), the paper's text read literally, no friction in tension.");
     prm.declare_entry("Cohesion start time",
                       "0",
                       Double(),

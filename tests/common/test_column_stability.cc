@@ -1,5 +1,5 @@
 // Unit tests of the stability theory of a vertical cohesive column
-// (targets.md section 1).
+// (the paper's Eqs. 3-5 and their exact limits).
 
 #include <slump/common/column_stability.h>
 

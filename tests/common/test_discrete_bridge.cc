@@ -1,4 +1,4 @@
-// Unit tests of the discrete-continuum bridge (targets.md section 1).
+// Unit tests of the discrete-continuum bridge (the paper's Eqs. 15-22).
 
 #include <slump/common/discrete_bridge.h>
 

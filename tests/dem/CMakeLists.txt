@@ -160,7 +160,7 @@ add_test(NAME dem_verification_scalar_kernel COMMAND test_dem_verification)
 set_tests_properties(dem_verification_scalar_kernel PROPERTIES
   LABELS verification ENVIRONMENT SLUMP_DEM_KERNEL=scalar)
 
-# Column experiments at small size (issue 5, label validation): a square
+# Column experiments at small size (label validation): a square
 # column H0 = R0 = 10 d prepared by rain reaches the paper's solid fraction
 # (0.85 +- 0.03; with the core measured one d from the walls we accept
 # 0.78-0.88); without cohesion it slumps (dY well above the 0.1 boundary);
@@ -235,7 +235,7 @@ set_tests_properties(dem_column_restart_same_grains PROPERTIES
   LABELS validation
   FIXTURES_REQUIRED "dem_column_bond150;dem_column_bond150_restart")
 
-# Preparation reuse (issue 5): the Bond-150 column with its prepared column
+# Preparation reuse: the Bond-150 column with its prepared column
 # written to a file (after removing any file left by an earlier ctest run,
 # so that the first run really prepares it) and then read by a second run;
 # both end with the grains of the run without a preparation file, bit for

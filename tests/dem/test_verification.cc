@@ -1,6 +1,7 @@
-// Verification of the Moreau-Jean solver against the exact solutions of
-// targets.md section 4 ("Discrete"). Each tolerance is justified where it
-// is asserted.
+// Verification of the Moreau-Jean solver against exact solutions of
+// rigid-body contact mechanics (free fall, impacts, rolling and sliding on
+// an incline, cohesive pull-off, momentum). Each tolerance is justified
+// where it is asserted.
 
 #include <gtest/gtest.h>
 

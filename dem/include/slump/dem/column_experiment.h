@@ -1,6 +1,6 @@
 #pragma once
 
-// The discrete column experiment of the paper's Section III (issue 5), as a
+// The discrete column experiment of the paper's Section III, as a
 // state machine driven after every step of a run:
 //   1. preparation: the grains rain into a container of width 2 R0 without
 //      cohesion (and optionally without friction) until rest (kinetic energy

@@ -4,7 +4,7 @@
 // and disks "rained" into it: diameters uniform in [d_min, d_max], placed
 // without overlap at random (seeded) on a jittered lattice above the floor
 // in random order, with a small random initial velocity, so that they fall
-// under gravity and pile up. The column experiments (issue 5) start from
+// under gravity and pile up. The column experiments start from
 // this preparation.
 //
 // The floor is flat (the half-plane y = 0) or rough: a row of glued grains
