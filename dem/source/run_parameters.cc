@@ -98,14 +98,15 @@ namespace slump::dem
       "F_adh whatever the gap, and breaks for good when the tension would "
       "exceed F_adh (the paper's 'maximum value attainable by a force in "
       "extension before the contact is disrupted').");
-    prm.declare_entry("Friction threshold",
-                      "shifted cone",
-                      Selection("paper|shifted cone"),
-                      "shifted cone (default): |r_t| <= mu (r_n + F_adh h), "
-                      "friction from the normal force without its cohesive "
-                      "contribution (LMGC90; reproduces the paper's "
-                      "boundary, doc/dem.md); paper: |r_t| <= mu max(r_n, "
-                      "0), the paper's text read literally, no friction in tension.");
+    prm.declare_entry(
+      "Friction threshold",
+      "shifted cone",
+      Selection("paper|shifted cone"),
+      "shifted cone (default): |r_t| <= mu (r_n + F_adh h), "
+      "friction from the normal force without its cohesive "
+      "contribution (LMGC90; reproduces the paper's "
+      "boundary, doc/dem.md); paper: |r_t| <= mu max(r_n, "
+      "0), the paper's text read literally, no friction in tension.");
     prm.declare_entry("Cohesion start time",
                       "0",
                       Double(),

@@ -1,7 +1,8 @@
 #pragma once
 
 // The contact laws, all expressed as offsets of one local Signorini-Coulomb
-// problem, as LMGC90 and Siconos write them (Jean 1999; Acary & Brogliato 2008).
+// problem, as LMGC90 and Siconos write them (Jean 1999; Acary & Brogliato
+// 2008).
 //
 // With the local relative velocity u = (u_n, u_t) at the end of the step,
 // the impulse r = (r_n, r_t) (force times the time step h) and the diagonal

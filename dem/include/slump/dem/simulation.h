@@ -1,7 +1,8 @@
 #pragma once
 
 // The Moreau-Jean time stepping of a contact-dynamics system (Jean 1999,
-// Acary & Brogliato 2008), theta-method with impulses as unknowns. One step of size h:
+// Acary & Brogliato 2008), theta-method with impulses as unknowns. One step of
+// size h:
 //
 //   v_free = v + h M^-1 F_ext                       (gravity)
 //   q_m    = q + (1 - theta) h v                    (detection configuration)
