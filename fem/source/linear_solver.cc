@@ -13,163 +13,186 @@ namespace slump::fem
 {
   using namespace dealii;
 
+  namespace
+  {
+    // The solver type and the direct solver's entries.
+    void declare_direct_entries(ParameterHandler &prm)
+    {
+      prm.declare_entry("Type",
+                        "direct",
+                        Patterns::Selection("direct|fgmres"),
+                        "direct: sparse direct solver through Trilinos Amesos "
+                        "(robust; the choice for 2-D mu(I) problems, where "
+                        "FGMRES needs the clipped Newton tangent and many "
+                        "more Newton steps); fgmres: FGMRES with the "
+                        "block-triangular AMG / Cahouet-Chabard "
+                        "preconditioner (large or parallel runs; 20-40 % "
+                        "less solve time per step than direct on the "
+                        "1e5-contrast Stokes/Oseen benchmark at 1.8e4 and 1e5 "
+                        "unknowns).");
+      prm.declare_entry("Direct solver package",
+                        "Amesos_Mumps",
+                        Patterns::Selection("Amesos_Mumps|Amesos_Klu|"
+                                            "Amesos_Superludist|Amesos_Lapack"),
+                        "Amesos package of the direct solver.");
+      prm.declare_entry(
+        "Direct solver ordering",
+        "amd",
+        Patterns::Selection("automatic|amd|amf|scotch|pord|metis|qamd"),
+        "Fill-reducing ordering of the MUMPS analysis (ICNTL(7); other "
+        "packages ignore it; an ordering the MUMPS build lacks is replaced by "
+        "MUMPS). amd measured fastest on the 2-D Taylor-Hood systems here "
+        "(6.5k unknowns: analysis 15 ms against 48 ms for PORD, which "
+        "Debian's MUMPS uses for metis and automatic, the same factorisation "
+        "and solve times).");
+      prm.declare_entry(
+        "Direct solver reuse",
+        "analysis",
+        Patterns::Selection("none|analysis|factorisation"),
+        "What the direct solver keeps from one solve to the next on the same "
+        "mesh. none: analysis (ordering, symbolic factorisation) and numerical "
+        "factorisation for every solve; analysis: the analysis is done once "
+        "per mesh (the sparsity pattern is fixed), every new matrix is "
+        "refactorised numerically; factorisation: in addition the factors of "
+        "an earlier matrix precondition FGMRES on the new one (solving to the "
+        "nonlinear iteration's forcing tolerance) until FGMRES would need more "
+        "than 'Maximum reuse iterations', when the current matrix is "
+        "refactorised. factorisation pays with Picard iterations (the "
+        "column: 138 factorisations for 450 linear solves); Newton to 1e-6 "
+        "with these inexact solves failed to converge on a stopping Bagnold "
+        "layer, hence analysis by default.");
+      prm.declare_entry(
+        "Maximum reuse iterations",
+        "8",
+        Patterns::Integer(1),
+        "With 'Direct solver reuse = factorisation': the FGMRES "
+        "iterations allowed with kept factors before the "
+        "matrix is refactorised (and refactorised for the "
+        "next solve already once a solve needed more than half "
+        "of them).");
+    }
+
+    // FGMRES and its block preconditioner's AMG.
+    void declare_krylov_entries(ParameterHandler &prm)
+    {
+      prm.declare_entry("Relative tolerance",
+                        "1e-8",
+                        Patterns::Double(0., 1.),
+                        "FGMRES stops at |b - A x| <= tolerance |b| (b: the "
+                        "nonlinear residual of the iteration) with 'Forcing "
+                        "term = fixed'; the smallest relative tolerance with "
+                        "eisenstat-walker.");
+      prm.declare_entry("Maximum iterations",
+                        "1000",
+                        Patterns::Integer(1),
+                        "FGMRES iteration limit; reaching it stops the run "
+                        "(exit code 3).");
+      prm.declare_entry("Restart",
+                        "100",
+                        Patterns::Integer(1),
+                        "FGMRES restart length (Krylov vectors kept).");
+      prm.declare_entry("AMG smoother sweeps",
+                        "2",
+                        Patterns::Integer(1),
+                        "Smoother sweeps (pre and post) per level of the "
+                        "velocity AMG.");
+      prm.declare_entry("AMG smoother type",
+                        "Chebyshev",
+                        Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|"
+                                            "Jacobi|ILU"),
+                        "Smoother of the velocity AMG (Trilinos ML). Chebyshev "
+                        "measured fastest (symmetric Gauss-Seidel and ILU: "
+                        "~20 % fewer iterations, ~1.5x the time per "
+                        "iteration) and is the same in serial and in "
+                        "parallel; the Gauss-Seidel and ILU variants work "
+                        "rank-locally.");
+      prm.declare_entry("AMG aggregation threshold",
+                        "0.02",
+                        Patterns::Double(0.),
+                        "ML aggregation threshold of the velocity AMG (drop "
+                        "weak connections below this relative size).");
+      prm.declare_entry("AMG w-cycle",
+                        "false",
+                        Patterns::Bool(),
+                        "W-cycle instead of a V-cycle in the velocity AMG.");
+      prm.declare_entry("AMG coarse solver",
+                        "Amesos-KLU",
+                        Patterns::Selection("Amesos-KLU|symmetric Gauss-Seidel|"
+                                            "Chebyshev"),
+                        "Solver on the coarsest level of the velocity AMG.");
+    }
+
+    // When the preconditioner is rebuilt and how accurately each linear
+    // solve of the nonlinear iteration is made.
+    void declare_schedule_entries(ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Preconditioner rebuild",
+        "adaptive",
+        Patterns::Selection("every iteration|every step|adaptive"),
+        "When FGMRES rebuilds the AMG hierarchies: at every nonlinear "
+        "iteration; at the first iteration of each time step; or adaptive: "
+        "keep them across iterations and time steps and rebuild only after a "
+        "mesh change or when the FGMRES iterations per decade of residual "
+        "reduction exceed 'Rebuild threshold' times those of the first solve "
+        "after the last build (a failed solve with a kept preconditioner is "
+        "retried with a fresh one). For the direct solver see 'Direct solver "
+        "reuse'.");
+      prm.declare_entry("Rebuild threshold",
+                        "1.5",
+                        Patterns::Double(1.),
+                        "With 'Preconditioner rebuild = adaptive': the growth "
+                        "factor of the iterations per decade that triggers a "
+                        "rebuild for the next solve.");
+      prm.declare_entry(
+        "Forcing term",
+        "eisenstat-walker",
+        Patterns::Selection("fixed|eisenstat-walker"),
+        "Relative tolerance of FGMRES in the nonlinear iteration (inexact "
+        "Newton). fixed: 'Relative tolerance' for every solve. "
+        "eisenstat-walker: Eisenstat-Walker choice 2 with Kelley's safeguards, "
+        "eta_k = 0.9 (|R_k|/|R_k-1|)^2, at least 0.9 eta_k-1^2 when that is "
+        "above 0.1, bounded by 'Relative tolerance' below and 'Maximum "
+        "relative tolerance' above (the first iteration of a step gets the "
+        "maximum): early iterations are not over-solved, late ones are solved "
+        "as accurately as Newton's convergence needs. In both cases FGMRES "
+        "also stops at |r| <= 'Nonlinear tolerance fraction' times the "
+        "nonlinear tolerance. Ignored by the direct solver.");
+      prm.declare_entry("Maximum relative tolerance",
+                        "1e-2",
+                        Patterns::Double(0., 1.),
+                        "Upper bound of the Eisenstat-Walker relative "
+                        "tolerance (the tolerance of a step's first solve). "
+                        "1e-2 measured fastest (benchmarks/fem_solver.sh); "
+                        "0.1 over-relaxes the mu(I) Newton iteration (more "
+                        "nonlinear iterations and line-search cuts).");
+      prm.declare_entry(
+        "Pressure Laplacian open-boundary penalty",
+        "10",
+        Patterns::Double(0.),
+        "The pressure is fixed by the traction on open boundaries, so the "
+        "Cahouet-Chabard Laplacian of the preconditioner gets a weak Dirichlet "
+        "condition there: the face term c/h (p, q) / rho. 0 leaves it pure "
+        "Neumann (singular without a pinned pressure; 1.5-2x the FGMRES "
+        "iterations on the 1e5-contrast benchmark, 10 and 100 give the same "
+        "counts).");
+      prm.declare_entry(
+        "Nonlinear tolerance fraction",
+        "0.1",
+        Patterns::Double(0., 1.),
+        "FGMRES stops once |b - A x| <= this fraction of the nonlinear "
+        "tolerance (see 'Nonlinear solver/Relative tolerance'): digits below "
+        "what the nonlinear iteration asks for are not computed. 0 disables "
+        "this.");
+    }
+  } // namespace
+
   void LinearSolverParameters::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Linear solver");
-    prm.declare_entry("Type",
-                      "direct",
-                      Patterns::Selection("direct|fgmres"),
-                      "direct: sparse direct solver through Trilinos Amesos "
-                      "(robust; the choice for 2-D mu(I) problems, where "
-                      "FGMRES needs the clipped Newton tangent and many "
-                      "more Newton steps); fgmres: FGMRES with the "
-                      "block-triangular AMG / Cahouet-Chabard "
-                      "preconditioner (large or parallel runs; 20-40 % "
-                      "less solve time per step than direct on the "
-                      "1e5-contrast Stokes/Oseen benchmark at 1.8e4 and 1e5 "
-                      "unknowns).");
-    prm.declare_entry("Direct solver package",
-                      "Amesos_Mumps",
-                      Patterns::Selection("Amesos_Mumps|Amesos_Klu|"
-                                          "Amesos_Superludist|Amesos_Lapack"),
-                      "Amesos package of the direct solver.");
-    prm.declare_entry(
-      "Direct solver ordering",
-      "amd",
-      Patterns::Selection("automatic|amd|amf|scotch|pord|metis|qamd"),
-      "Fill-reducing ordering of the MUMPS analysis (ICNTL(7); other "
-      "packages ignore it; an ordering the MUMPS build lacks is replaced by "
-      "MUMPS). amd measured fastest on the 2-D Taylor-Hood systems here "
-      "(6.5k unknowns: analysis 15 ms against 48 ms for PORD, which "
-      "Debian's MUMPS uses for metis and automatic, the same factorisation "
-      "and solve times).");
-    prm.declare_entry(
-      "Direct solver reuse",
-      "analysis",
-      Patterns::Selection("none|analysis|factorisation"),
-      "What the direct solver keeps from one solve to the next on the same "
-      "mesh. none: analysis (ordering, symbolic factorisation) and numerical "
-      "factorisation for every solve; analysis: the analysis is done once "
-      "per mesh (the sparsity pattern is fixed), every new matrix is "
-      "refactorised numerically; factorisation: in addition the factors of "
-      "an earlier matrix precondition FGMRES on the new one (solving to the "
-      "nonlinear iteration's forcing tolerance) until FGMRES would need more "
-      "than 'Maximum reuse iterations', when the current matrix is "
-      "refactorised. factorisation pays with Picard iterations (the "
-      "column: 138 factorisations for 450 linear solves); Newton to 1e-6 "
-      "with these inexact solves failed to converge on a stopping Bagnold "
-      "layer, hence analysis by default.");
-    prm.declare_entry("Maximum reuse iterations",
-                      "8",
-                      Patterns::Integer(1),
-                      "With 'Direct solver reuse = factorisation': the FGMRES "
-                      "iterations allowed with kept factors before the "
-                      "matrix is refactorised (and refactorised for the "
-                      "next solve already once a solve needed more than half "
-                      "of them).");
-    prm.declare_entry("Relative tolerance",
-                      "1e-8",
-                      Patterns::Double(0., 1.),
-                      "FGMRES stops at |b - A x| <= tolerance |b| (b: the "
-                      "nonlinear residual of the iteration) with 'Forcing "
-                      "term = fixed'; the smallest relative tolerance with "
-                      "eisenstat-walker.");
-    prm.declare_entry("Maximum iterations",
-                      "1000",
-                      Patterns::Integer(1),
-                      "FGMRES iteration limit; reaching it stops the run "
-                      "(exit code 3).");
-    prm.declare_entry("Restart",
-                      "100",
-                      Patterns::Integer(1),
-                      "FGMRES restart length (Krylov vectors kept).");
-    prm.declare_entry("AMG smoother sweeps",
-                      "2",
-                      Patterns::Integer(1),
-                      "Smoother sweeps (pre and post) per level of the "
-                      "velocity AMG.");
-    prm.declare_entry("AMG smoother type",
-                      "Chebyshev",
-                      Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|"
-                                          "Jacobi|ILU"),
-                      "Smoother of the velocity AMG (Trilinos ML). Chebyshev "
-                      "measured fastest (symmetric Gauss-Seidel and ILU: "
-                      "~20 % fewer iterations, ~1.5x the time per "
-                      "iteration) and is the same in serial and in "
-                      "parallel; the Gauss-Seidel and ILU variants work "
-                      "rank-locally.");
-    prm.declare_entry("AMG aggregation threshold",
-                      "0.02",
-                      Patterns::Double(0.),
-                      "ML aggregation threshold of the velocity AMG (drop "
-                      "weak connections below this relative size).");
-    prm.declare_entry("AMG w-cycle",
-                      "false",
-                      Patterns::Bool(),
-                      "W-cycle instead of a V-cycle in the velocity AMG.");
-    prm.declare_entry("AMG coarse solver",
-                      "Amesos-KLU",
-                      Patterns::Selection("Amesos-KLU|symmetric Gauss-Seidel|"
-                                          "Chebyshev"),
-                      "Solver on the coarsest level of the velocity AMG.");
-    prm.declare_entry(
-      "Preconditioner rebuild",
-      "adaptive",
-      Patterns::Selection("every iteration|every step|adaptive"),
-      "When FGMRES rebuilds the AMG hierarchies: at every nonlinear "
-      "iteration; at the first iteration of each time step; or adaptive: "
-      "keep them across iterations and time steps and rebuild only after a "
-      "mesh change or when the FGMRES iterations per decade of residual "
-      "reduction exceed 'Rebuild threshold' times those of the first solve "
-      "after the last build (a failed solve with a kept preconditioner is "
-      "retried with a fresh one). For the direct solver see 'Direct solver "
-      "reuse'.");
-    prm.declare_entry("Rebuild threshold",
-                      "1.5",
-                      Patterns::Double(1.),
-                      "With 'Preconditioner rebuild = adaptive': the growth "
-                      "factor of the iterations per decade that triggers a "
-                      "rebuild for the next solve.");
-    prm.declare_entry(
-      "Forcing term",
-      "eisenstat-walker",
-      Patterns::Selection("fixed|eisenstat-walker"),
-      "Relative tolerance of FGMRES in the nonlinear iteration (inexact "
-      "Newton). fixed: 'Relative tolerance' for every solve. "
-      "eisenstat-walker: Eisenstat-Walker choice 2 with Kelley's safeguards, "
-      "eta_k = 0.9 (|R_k|/|R_k-1|)^2, at least 0.9 eta_k-1^2 when that is "
-      "above 0.1, bounded by 'Relative tolerance' below and 'Maximum "
-      "relative tolerance' above (the first iteration of a step gets the "
-      "maximum): early iterations are not over-solved, late ones are solved "
-      "as accurately as Newton's convergence needs. In both cases FGMRES "
-      "also stops at |r| <= 'Nonlinear tolerance fraction' times the "
-      "nonlinear tolerance. Ignored by the direct solver.");
-    prm.declare_entry("Maximum relative tolerance",
-                      "1e-2",
-                      Patterns::Double(0., 1.),
-                      "Upper bound of the Eisenstat-Walker relative "
-                      "tolerance (the tolerance of a step's first solve). "
-                      "1e-2 measured fastest (benchmarks/fem_solver.sh); "
-                      "0.1 over-relaxes the mu(I) Newton iteration (more "
-                      "nonlinear iterations and line-search cuts).");
-    prm.declare_entry(
-      "Pressure Laplacian open-boundary penalty",
-      "10",
-      Patterns::Double(0.),
-      "The pressure is fixed by the traction on open boundaries, so the "
-      "Cahouet-Chabard Laplacian of the preconditioner gets a weak Dirichlet "
-      "condition there: the face term c/h (p, q) / rho. 0 leaves it pure "
-      "Neumann (singular without a pinned pressure; 1.5-2x the FGMRES "
-      "iterations on the 1e5-contrast benchmark, 10 and 100 give the same "
-      "counts).");
-    prm.declare_entry(
-      "Nonlinear tolerance fraction",
-      "0.1",
-      Patterns::Double(0., 1.),
-      "FGMRES stops once |b - A x| <= this fraction of the nonlinear "
-      "tolerance (see 'Nonlinear solver/Relative tolerance'): digits below "
-      "what the nonlinear iteration asks for are not computed. 0 disables "
-      "this.");
+    declare_direct_entries(prm);
+    declare_krylov_entries(prm);
+    declare_schedule_entries(prm);
     prm.leave_subsection();
   }
 

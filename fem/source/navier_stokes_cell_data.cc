@@ -96,92 +96,139 @@ namespace slump::fem
       }
       return true;
     }
-  } // namespace
-
-  template <int dim>
-  void CellAssemblyData<dim>::reinit(
-    const DoFHandler<dim>           &dof_handler,
-    const AffineConstraints<double> &zero_constraints,
-    const MatrixType                &matrix,
-    const VectorType                &ghosted,
-    const VectorType                &owned)
-  {
-    using int_type = TrilinosWrappers::types::int_type;
-    cell_data.clear();
-    positions.clear();
-    entries.clear();
-    const unsigned int n_blocks = ghosted.n_blocks();
-    AssertThrow(n_blocks <= 2, ExcNotImplemented());
-    std::vector<types::global_dof_index> block_start(n_blocks + 1, 0);
-    for (unsigned int b = 0; b < n_blocks; ++b)
-      block_start[b + 1] = block_start[b] + ghosted.block(b).size();
-    const auto block_of = [&](const types::global_dof_index g)
+    // Where the entries of the block matrix and the block vectors live: the
+    // block of a global DoF, the position of entry (r, c) in its block's
+    // CSR values (Epetra's optimised storage), and the local index of a DoF
+    // in the ghosted and the owned vectors.
+    class BlockLayout
     {
-      unsigned int b = 0;
-      while (b + 1 < n_blocks && g >= block_start[b + 1])
-        ++b;
-      return b;
+    public:
+      using int_type = TrilinosWrappers::types::int_type;
+
+      BlockLayout(const MatrixType &matrix,
+                  const VectorType &ghosted_vector,
+                  const VectorType &owned_vector)
+          : n_blocks(ghosted_vector.n_blocks())
+          , block_start(n_blocks + 1, 0)
+          , csr(n_blocks * n_blocks)
+          , ghosted(ghosted_vector)
+          , owned(owned_vector)
+      {
+        AssertThrow(n_blocks <= 2, ExcNotImplemented());
+        for (unsigned int b = 0; b < n_blocks; ++b)
+          block_start[b + 1] = block_start[b] + ghosted.block(b).size();
+        for (unsigned int b = 0; b < n_blocks * n_blocks; ++b)
+        {
+          csr[b].matrix
+            = &matrix.block(b / n_blocks, b % n_blocks).trilinos_matrix();
+          have_csr = have_csr && csr[b].matrix->StorageOptimized()
+                     && csr[b].matrix->ExtractCrsDataPointers(csr[b].offset,
+                                                              csr[b].indices,
+                                                              csr[b].values)
+                          == 0;
+        }
+      }
+
+      /// Whether every block keeps its CSR values in one array.
+      bool has_csr() const
+      {
+        return have_csr;
+      }
+
+      unsigned int block_of(const types::global_dof_index g) const
+      {
+        unsigned int b = 0;
+        while (b + 1 < n_blocks && g >= block_start[b + 1])
+          ++b;
+        return b;
+      }
+
+      /// The position of global entry (r, c) in its block's CSR values
+      /// (block = row block n_blocks + column block), or no_position.
+      unsigned int position_of(const types::global_dof_index r,
+                               const types::global_dof_index c,
+                               unsigned int                 &block) const
+      {
+        const unsigned int br = block_of(r), bc = block_of(c);
+        block          = br * n_blocks + bc;
+        const Csr &m   = csr[block];
+        const int  row = m.matrix->RowMap().LID(int_type(r - block_start[br]));
+        const int  col = m.matrix->ColMap().LID(int_type(c - block_start[bc]));
+        if (row < 0 || col < 0)
+          return no_position;
+        // Epetra keeps the column indices of a row sorted; the linear search
+        // only guards against an unsorted row.
+        const int *begin = m.indices + m.offset[row];
+        const int *end   = m.indices + m.offset[row + 1];
+        const int *p     = std::lower_bound(begin, end, col);
+        if (p == end || *p != col)
+          p = std::find(begin, end, col);
+        return p == end ? no_position : unsigned(p - m.indices);
+      }
+
+      int ghosted_index_of(const types::global_dof_index g) const
+      {
+        const unsigned int b = block_of(g);
+        return ghosted.block(b).trilinos_vector().Map().LID(
+          int_type(g - block_start[b]));
+      }
+
+      int owned_index_of(const types::global_dof_index g) const
+      {
+        const unsigned int b = block_of(g);
+        return owned.block(b).trilinos_vector().Map().LID(
+          int_type(g - block_start[b]));
+      }
+
+      static constexpr unsigned int no_position = ~0u;
+
+    private:
+      struct Csr
+      {
+        const Epetra_CrsMatrix *matrix = nullptr;
+        int                    *offset = nullptr, *indices = nullptr;
+        double                 *values = nullptr;
+      };
+      const unsigned int                   n_blocks;
+      std::vector<types::global_dof_index> block_start;
+      std::vector<Csr>                     csr;
+      bool                                 have_csr = true;
+      const VectorType                    &ghosted, &owned;
     };
 
-    // CSR row offsets and local column indices of every block.
-    struct Csr
+    // Per local DoF of a cell: the global DoFs it adds to, with weights
+    // (itself with 1, or a constraint's entries).
+    template <int dim>
+    using Targets
+      = std::array<std::vector<std::pair<types::global_dof_index, double>>,
+                   CellAssemblyData<dim>::n_dc>;
+
+    // Whether local entries (i, j) are both pressure functions (entries the
+    // pattern leaves out).
+    template <int dim>
+    bool pressure_pair(const FiniteElement<dim> &fe,
+                       const unsigned int        i,
+                       const unsigned int        j)
     {
-      const Epetra_CrsMatrix *matrix = nullptr;
-      int                    *offset = nullptr, *indices = nullptr;
-      double                 *values = nullptr;
-    };
-    std::vector<Csr> csr(n_blocks * n_blocks);
-    bool             have_csr = true;
-    for (unsigned int b = 0; b < n_blocks * n_blocks; ++b)
-    {
-      csr[b].matrix
-        = &matrix.block(b / n_blocks, b % n_blocks).trilinos_matrix();
-      have_csr = have_csr && csr[b].matrix->StorageOptimized()
-                 && csr[b].matrix->ExtractCrsDataPointers(csr[b].offset,
-                                                          csr[b].indices,
-                                                          csr[b].values)
-                      == 0;
+      return fe.system_to_component_index(i).first == dim
+             && fe.system_to_component_index(j).first == dim;
     }
-    // The position of global entry (r, c) in its block's CSR values.
-    const auto position_of = [&](const types::global_dof_index r,
-                                 const types::global_dof_index c,
-                                 unsigned int                 &block)
-    {
-      const unsigned int br = block_of(r), bc = block_of(c);
-      block          = br * n_blocks + bc;
-      const Csr &m   = csr[block];
-      const int  row = m.matrix->RowMap().LID(int_type(r - block_start[br]));
-      const int  col = m.matrix->ColMap().LID(int_type(c - block_start[bc]));
-      if (row < 0 || col < 0)
-        return no_position;
-      // Epetra keeps the column indices of a row sorted; the linear search
-      // only guards against an unsorted row.
-      const int *begin = m.indices + m.offset[row];
-      const int *end   = m.indices + m.offset[row + 1];
-      const int *p     = std::lower_bound(begin, end, col);
-      if (p == end || *p != col)
-        p = std::find(begin, end, col);
-      return p == end ? no_position : unsigned(p - m.indices);
-    };
-    const auto owned_index_of = [&](const types::global_dof_index g)
-    {
-      const unsigned int b = block_of(g);
-      return owned.block(b).trilinos_vector().Map().LID(
-        int_type(g - block_start[b]));
-    };
 
-    const FiniteElement<dim>            &fe = dof_handler.get_fe();
-    std::vector<types::global_dof_index> dofs(n_dc);
-    // Per local DoF: the global DoFs it adds to, with their weights.
-    std::array<std::vector<std::pair<types::global_dof_index, double>>, n_dc>
-      targets;
-    for (const auto &cell : dof_handler.active_cell_iterators())
+    // The geometry, DoFs and their indices of one cell, and its targets;
+    // returns whether any DoF is constrained, and in owned_targets whether
+    // every target is owned (and the matrix has CSR storage).
+    template <int dim>
+    bool
+    describe_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                  const AffineConstraints<double>      &zero_constraints,
+                  const BlockLayout                    &layout,
+                  typename CellAssemblyData<dim>::Cell &c,
+                  Targets<dim>                         &targets,
+                  bool                                 &owned_targets)
     {
-      if (!cell->is_locally_owned())
-        continue;
-      Cell c;
-      c.cell   = cell;
-      c.affine = affine_map<dim>(cell, c.x0, c.jacobian);
+      constexpr unsigned int n_dc = CellAssemblyData<dim>::n_dc;
+      c.cell                      = cell;
+      c.affine                    = affine_map<dim>(cell, c.x0, c.jacobian);
       if (c.affine)
       {
         c.det              = std::abs(determinant(c.jacobian));
@@ -192,20 +239,19 @@ namespace slump::fem
             if (d != e && c.jacobian[d][e] != 0.)
               c.diagonal = false;
       }
+      std::vector<types::global_dof_index> dofs(n_dc);
       cell->get_dof_indices(dofs);
-      bool constrained = false, owned_targets = have_csr;
+      bool constrained = false;
+      owned_targets    = layout.has_csr();
       for (unsigned int k = 0; k < n_dc; ++k)
       {
         const auto g = dofs[k];
         c.dofs[k]    = g;
-        c.block[k]   = block_of(g);
-        const int lg = ghosted.block(c.block[k])
-                         .trilinos_vector()
-                         .Map()
-                         .LID(int_type(g - block_start[c.block[k]]));
+        c.block[k]   = layout.block_of(g);
+        const int lg = layout.ghosted_index_of(g);
         AssertThrow(lg >= 0, ExcInternalError());
         c.ghosted_index[k] = lg;
-        const int lo       = owned_index_of(g);
+        const int lo       = layout.owned_index_of(g);
         c.owned_index[k]   = lo >= 0 ? lo : 0;
         targets[k].clear();
         if (zero_constraints.is_constrained(g))
@@ -218,82 +264,131 @@ namespace slump::fem
         else
           targets[k].emplace_back(g, 1.);
         for (const auto &t : targets[k])
-          owned_targets = owned_targets && owned_index_of(t.first) >= 0;
+          owned_targets = owned_targets && layout.owned_index_of(t.first) >= 0;
       }
+      return constrained;
+    }
 
-      const auto pressure_pair = [&](unsigned int i, unsigned int j)
+    // A cell without constraints: one CSR position per local entry, or
+    // false (positions left as they were) when an entry other than a
+    // pressure pair is missing from the pattern.
+    template <int dim>
+    bool add_direct_positions(const typename CellAssemblyData<dim>::Cell &c,
+                              const FiniteElement<dim>                   &fe,
+                              const BlockLayout         &layout,
+                              std::vector<unsigned int> &positions)
+    {
+      constexpr unsigned int n_dc  = CellAssemblyData<dim>::n_dc;
+      const std::size_t      first = positions.size();
+      for (unsigned int i = 0; i < n_dc; ++i)
+        for (unsigned int j = 0; j < n_dc; ++j)
+        {
+          unsigned int block;
+          const auto   p = layout.position_of(c.dofs[i], c.dofs[j], block);
+          if (p == BlockLayout::no_position && !pressure_pair(fe, i, j))
+          {
+            positions.resize(first);
+            return false;
+          }
+          positions.push_back(p);
+        }
+      return true;
+    }
+
+    // A cell with constraints: the weighted positions of its matrix
+    // entries, the diagonal entries of its constrained DoFs and its vector
+    // entries (the ranges recorded in c), or false (entries left as they
+    // were) when a position is missing from the pattern.
+    template <int dim>
+    bool add_condensed_entries(
+      typename CellAssemblyData<dim>::Cell               &c,
+      const Targets<dim>                                 &targets,
+      const AffineConstraints<double>                    &zero_constraints,
+      const FiniteElement<dim>                           &fe,
+      const BlockLayout                                  &layout,
+      std::vector<typename CellAssemblyData<dim>::Entry> &entries)
+    {
+      constexpr unsigned int n_dc = CellAssemblyData<dim>::n_dc;
+      c.first_matrix              = entries.size();
+      const auto missing          = [&]()
       {
-        return fe.system_to_component_index(i).first == dim
-               && fe.system_to_component_index(j).first == dim;
+        entries.resize(c.first_matrix);
+        return false;
       };
+      for (unsigned int i = 0; i < n_dc; ++i)
+        for (unsigned int j = 0; j < n_dc; ++j)
+        {
+          if (pressure_pair(fe, i, j))
+            continue;
+          for (const auto &r : targets[i])
+            for (const auto &s : targets[j])
+            {
+              unsigned int block;
+              const auto   p = layout.position_of(r.first, s.first, block);
+              if (p == BlockLayout::no_position)
+                return missing();
+              entries.push_back({i * n_dc + j, block, p, r.second * s.second});
+            }
+        }
+      c.n_matrix       = entries.size() - c.first_matrix;
+      c.first_diagonal = entries.size();
+      for (unsigned int i = 0; i < n_dc; ++i)
+        if (zero_constraints.is_constrained(c.dofs[i]))
+        {
+          unsigned int block;
+          const auto   p = layout.position_of(c.dofs[i], c.dofs[i], block);
+          if (p == BlockLayout::no_position)
+            return missing();
+          entries.push_back({i, block, p, 1.});
+        }
+      c.n_diagonal   = entries.size() - c.first_diagonal;
+      c.first_vector = entries.size();
+      for (unsigned int i = 0; i < n_dc; ++i)
+        for (const auto &r : targets[i])
+          entries.push_back({i,
+                             layout.block_of(r.first),
+                             unsigned(layout.owned_index_of(r.first)),
+                             r.second});
+      c.n_vector = entries.size() - c.first_vector;
+      return true;
+    }
+  } // namespace
+
+  template <int dim>
+  void CellAssemblyData<dim>::reinit(
+    const DoFHandler<dim>           &dof_handler,
+    const AffineConstraints<double> &zero_constraints,
+    const MatrixType                &matrix,
+    const VectorType                &ghosted,
+    const VectorType                &owned)
+  {
+    static_assert(BlockLayout::no_position == no_position);
+    cell_data.clear();
+    positions.clear();
+    entries.clear();
+    const BlockLayout         layout(matrix, ghosted, owned);
+    const FiniteElement<dim> &fe = dof_handler.get_fe();
+    Targets<dim>              targets;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+    {
+      if (!cell->is_locally_owned())
+        continue;
+      Cell       c;
+      bool       owned_targets = false;
+      const bool constrained   = describe_cell<dim>(
+        cell, zero_constraints, layout, c, targets, owned_targets);
+      // The fastest scatter this cell allows (see Scatter).
       c.scatter = Scatter::generic;
       if (owned_targets && !constrained)
       {
-        c.scatter      = Scatter::direct;
         c.first_matrix = positions.size();
-        for (unsigned int i = 0; i < n_dc && c.scatter == Scatter::direct; ++i)
-          for (unsigned int j = 0; j < n_dc; ++j)
-          {
-            unsigned int block;
-            const auto   p = position_of(dofs[i], dofs[j], block);
-            // Pressure-pressure entries are not in the pattern (and stay
-            // zero); any other missing entry forbids this path.
-            if (p == no_position && !pressure_pair(i, j))
-            {
-              c.scatter = Scatter::generic;
-              break;
-            }
-            positions.push_back(p);
-          }
-        if (c.scatter != Scatter::direct)
-          positions.resize(c.first_matrix);
+        if (add_direct_positions<dim>(c, fe, layout, positions))
+          c.scatter = Scatter::direct;
       }
-      else if (owned_targets)
-      {
-        c.scatter      = Scatter::condensed;
-        c.first_matrix = entries.size();
-        for (unsigned int i = 0; i < n_dc && c.scatter != Scatter::generic; ++i)
-          for (unsigned int j = 0; j < n_dc; ++j)
-          {
-            if (pressure_pair(i, j))
-              continue;
-            for (const auto &r : targets[i])
-              for (const auto &s : targets[j])
-              {
-                unsigned int block;
-                const auto   p = position_of(r.first, s.first, block);
-                if (p == no_position)
-                {
-                  c.scatter = Scatter::generic;
-                  break;
-                }
-                entries.push_back(
-                  {i * n_dc + j, block, p, r.second * s.second});
-              }
-          }
-        c.n_matrix       = entries.size() - c.first_matrix;
-        c.first_diagonal = entries.size();
-        for (unsigned int i = 0; i < n_dc && c.scatter != Scatter::generic; ++i)
-          if (zero_constraints.is_constrained(dofs[i]))
-          {
-            unsigned int block;
-            const auto   p = position_of(dofs[i], dofs[i], block);
-            if (p == no_position)
-              c.scatter = Scatter::generic;
-            entries.push_back({i, block, p, 1.});
-          }
-        c.n_diagonal   = entries.size() - c.first_diagonal;
-        c.first_vector = entries.size();
-        for (unsigned int i = 0; i < n_dc; ++i)
-          for (const auto &r : targets[i])
-            entries.push_back({i,
-                               block_of(r.first),
-                               unsigned(owned_index_of(r.first)),
-                               r.second});
-        c.n_vector = entries.size() - c.first_vector;
-        if (c.scatter == Scatter::generic)
-          entries.resize(c.first_matrix);
-      }
+      else if (owned_targets
+               && add_condensed_entries<dim>(
+                 c, targets, zero_constraints, fe, layout, entries))
+        c.scatter = Scatter::condensed;
       cell_data.push_back(c);
     }
   }
