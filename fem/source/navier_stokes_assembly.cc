@@ -360,6 +360,28 @@ namespace slump::fem
           rp[a] += ref.Np[q][a] * div_u;
       }
     }
+
+    // The residual and load of a cell in the FESystem's local order.
+    template <int dim>
+    void copy_to_local_vectors(const TaylorHoodReference<dim> &ref,
+                               const VelocityNodes<dim>       &ru,
+                               const VelocityNodes<dim>       &lu,
+                               const PressureNodes<dim>       &rp,
+                               Vector<double>                 &local_rhs,
+                               Vector<double>                 &local_load)
+    {
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_u; ++a)
+        {
+          local_rhs(ref.velocity_dof[c][a])  = ru[c][a];
+          local_load(ref.velocity_dof[c][a]) = lu[c][a];
+        }
+      for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_p; ++a)
+      {
+        local_rhs(ref.pressure_dof[a])  = rp[a];
+        local_load(ref.pressure_dof[a]) = 0.;
+      }
+    }
   } // namespace
 
   template <int dim>
@@ -407,8 +429,6 @@ namespace slump::fem
     using R                         = TaylorHoodReference<dim>;
     using Scatter                   = typename CellAssemblyData<dim>::Scatter;
     constexpr unsigned int nq       = R::n_q;
-    constexpr unsigned int nu       = R::n_u;
-    constexpr unsigned int np       = R::n_p;
     constexpr unsigned int ndc      = R::n_dc;
     const R               &ref      = reference;
     const bool             unsteady = !td.steady;
@@ -478,17 +498,7 @@ namespace slump::fem
                                lu,
                                rp);
 
-      for (unsigned int cc = 0; cc < dim; ++cc)
-        for (unsigned int a = 0; a < nu; ++a)
-        {
-          local_rhs(ref.velocity_dof[cc][a])  = ru[cc][a];
-          local_load(ref.velocity_dof[cc][a]) = lu[cc][a];
-        }
-      for (unsigned int a = 0; a < np; ++a)
-      {
-        local_rhs(ref.pressure_dof[a])  = rp[a];
-        local_load(ref.pressure_dof[a]) = 0.;
-      }
+      copy_to_local_vectors<dim>(ref, ru, lu, rp, local_rhs, local_load);
       add_open_boundary_traction(
         c.cell, td.time, fe_face_values, local_rhs, local_load);
 
