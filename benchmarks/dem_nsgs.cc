@@ -367,16 +367,9 @@ main(int argc, char **argv)
                 rate / scalar_rate);
     if (v.threads == 2)
     {
-      const ThreadStatistics &t = stats[k];
-      std::printf("; %.2fx its 1 thread; second thread swept block 1 in "
-                  "%.0f %% of %lu sweeps, caller waited %.2f us/sweep for "
-                  "it, %lu pauses on one thread",
+      std::printf("; %.2fx its 1 thread; %s",
                   one / best[k],
-                  100. * t.worker_blocks
-                    / std::max<double>(1., t.shared_sweeps),
-                  (unsigned long)t.shared_sweeps,
-                  1e6 * t.wait_time / std::max<double>(1., t.shared_sweeps),
-                  (unsigned long)t.backoffs);
+                  thread_report(stats[k]).c_str());
     }
     else
       std::printf("; best short block %.1f us/sweep",

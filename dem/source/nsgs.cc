@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <iomanip>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -54,6 +56,21 @@ namespace slump::dem
            + (p.threads > 1 ? " threads" : " thread");
   }
 
+  std::string thread_report(const ThreadStatistics &t)
+  {
+    const double       shared = std::max<double>(1., double(t.shared_sweeps));
+    const double       timed  = std::max<double>(1., double(t.timed_sweeps));
+    std::ostringstream out;
+    out << std::setprecision(3) << "two threads: " << t.shared_sweeps
+        << " shared sweeps, block 1 swept by the second thread in "
+        << 100. * double(t.worker_blocks) / shared
+        << " % of them; per shared sweep the caller swept its block in "
+        << 1e6 * t.own_time / timed << " us and waited "
+        << 1e6 * t.wait_time / timed << " us for the second thread; "
+        << t.backoffs << " pauses on one thread";
+    return out.str();
+  }
+
   namespace
   {
     using Clock = std::chrono::steady_clock;
@@ -91,13 +108,77 @@ namespace slump::dem
                 q);
       }
     }
+
+    // Whether two threads pay, judged over windows of 32 shared sweeps. A
+    // shared sweep costs the caller's own block plus its wait for the
+    // worker; one thread would sweep both blocks, about twice its own. Two
+    // threads pay while the wait stays well below the own time: on a
+    // virtual machine one core may run 20 % slower than the other for a
+    // while, and two threads still pay then. They do not pay if over the
+    // window the caller waited more than 3/4 of its own time (the worker
+    // was descheduled: more threads than free cores), or swept block 1
+    // itself in half of the sweeps (the worker did not get a core).
+    //
+    // A worker that starts is not yet up to speed: waking it takes 5-100
+    // us, and its block's data are in the caller's cache (the assembly
+    // wrote them there, or the caller swept the block itself during a
+    // pause): its first blocks cost more than the next ones. They say
+    // nothing of whether two threads pay and are left out of the window,
+    // up to its fourth block or 256 sweeps (a worker that sweeps nothing
+    // by then has no core, and counts as missing).
+    struct ShareWindow
+    {
+      unsigned started_sweeps = 0, started_blocks = 0;
+      double   own = 0., waited = 0.; // s, over the window's sweeps
+      unsigned window = 0, missed = 0;
+
+      /// The worker starts (a new step, after a pause, or a wake-up).
+      void restart()
+      {
+        started_sweeps = started_blocks = 0;
+      }
+      /// One shared sweep: the caller's block took own_s, then it waited
+      /// waited_s; mine: the caller swept block 1 itself.
+      void record(const double own_s, const double waited_s, const bool mine)
+      {
+        ++started_sweeps;
+        started_blocks += !mine;
+        if (started_blocks <= 4 && started_sweeps <= 256)
+          return;
+        own += own_s;
+        waited += waited_s;
+        missed += mine;
+        ++window;
+      }
+      bool full() const
+      {
+        return window == 32;
+      }
+      /// Add the window to the counters and start the next one; true if
+      /// two threads paid over it.
+      bool close(ThreadStatistics &counters)
+      {
+        const bool paid = waited <= 0.75 * own && 2 * missed <= window;
+        counters.wait_time += waited;
+        counters.own_time += own;
+        counters.timed_sweeps += window;
+        own = waited = 0.;
+        window = missed = 0;
+        return paid;
+      }
+    };
   } // namespace
 
   // A second thread that sweeps block 1 while the caller sweeps block 0.
-  // Between two sweeps of a step it spins (the gap is the interface block
-  // and a check, a few microseconds); after about 50 us without work (the
-  // end of a step) it sleeps on a condition variable, so that it does not
-  // burn a core between steps nor take it from another process.
+  // Between two sweeps it spins (the gap is the interface block and a
+  // check, a few microseconds), and it keeps spinning through the gap
+  // between the solves of two dense steps (detection and assembly, 0.3-1.5
+  // ms for 4,200 disks): waking a sleeping thread costs 5-100 us, median
+  // 70 us, measured on a 2-core virtual machine, several sweeps' worth.
+  // After `spin_budget` without work it sleeps on a condition variable, so
+  // that it does not burn a core once the packing has settled; while it
+  // spins it yields every few microseconds to any other thread waiting
+  // for the core.
   struct NsgsSolver::Workers
   {
     std::thread             thread;
@@ -109,7 +190,7 @@ namespace slump::dem
     // each is swept exactly once.
     std::atomic<unsigned>      claimed{0};
     std::atomic<std::uint64_t> swept{0}; // blocks swept by the worker
-    std::atomic<bool>          sleeping{false}, stop{false};
+    std::atomic<bool>          sleeping{false}, stop{false}, nudged{false};
     BlockTask                  task; // of the current generation
     QuadSums                   sums;
 
@@ -132,25 +213,7 @@ namespace slump::dem
       unsigned seen = 0;
       for (;;)
       {
-        const auto spin_start = Clock::now();
-        for (unsigned spins = 0;
-             generation.load(std::memory_order_acquire) == seen;
-             ++spins)
-        {
-          cpu_relax();
-          if (spins % 256 != 255)
-            continue;
-          // Every few microseconds: let the scheduler run another thread
-          // on this core if one waits (more threads than cores), and after
-          // 50 us without work, sleep.
-          std::this_thread::yield();
-          if (Clock::now() - spin_start < std::chrono::microseconds(50))
-            continue;
-          std::unique_lock<std::mutex> lock(mutex);
-          sleeping = true;
-          wake.wait(lock, [&] { return generation.load() != seen; });
-          sleeping = false;
-        }
+        wait_for_work(seen);
         seen = generation.load(std::memory_order_acquire);
         if (stop)
           return;
@@ -163,18 +226,66 @@ namespace slump::dem
         done.store(seen, std::memory_order_release);
       }
     }
-    void start(const BlockTask &t)
+    static constexpr std::chrono::microseconds spin_budget{2000};
+    /// Spin until a generation after seen; after spin_budget without one, sleep
+    /// until woken (by start, or by wake_early, after which it spins
+    /// again).
+    void wait_for_work(const unsigned seen)
+    {
+      auto spin_start = Clock::now();
+      for (unsigned spins = 0;
+           generation.load(std::memory_order_acquire) == seen;
+           ++spins)
+      {
+        cpu_relax();
+        if (spins % 256 != 255)
+          continue;
+        // Every few microseconds: let the scheduler run another thread
+        // on this core if one waits (more threads than cores), and after
+        // spin_budget without work, sleep.
+        std::this_thread::yield();
+        if (Clock::now() - spin_start < spin_budget)
+          continue;
+        std::unique_lock<std::mutex> lock(mutex);
+        sleeping = true;
+        wake.wait(lock,
+                  [&] {
+                    return generation.load() != seen || nudged.exchange(false);
+                  });
+        sleeping   = false;
+        spin_start = Clock::now();
+      }
+    }
+    /// Wake a sleeping worker ahead of the work (waking a sleeping thread
+    /// takes tens of microseconds, longer on a virtual machine, where the
+    /// core may have been handed back to the host), so that it spins
+    /// when the first shared sweep starts.
+    void wake_early()
+    {
+      if (!sleeping.load())
+        return;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        nudged = true;
+      }
+      wake.notify_one();
+    }
+    /// Hand block 1 of the next sweep to the worker. Returns true if the
+    /// worker was asleep (this sweep then pays its wake-up).
+    bool start(const BlockTask &t)
     {
       task = t;
       // Sequentially consistent with the worker's store of sleeping and
       // its load of generation: either it sees the new generation or this
       // sees it sleeping (no lost wake-up).
       generation.fetch_add(1);
-      if (sleeping.load())
+      if (!sleeping.load())
+        return false;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        wake.notify_one();
       }
+      wake.notify_one();
+      return true;
     }
     /// After the caller's block: true if the caller must sweep block 1
     /// itself (the worker had not taken it), otherwise wait for the worker.
@@ -255,12 +366,15 @@ namespace slump::dem
     const bool two_threads = p.threads == 2 && !order[1].empty();
     if (two_threads && !workers)
       workers = std::make_unique<Workers>();
+    // Dense steps come in runs (a slump): after one, wake the worker now,
+    // so that its wake-up overlaps the sweeps before the first check.
+    if (two_threads && last_step_dense && skip == 0)
+      workers->wake_early();
 
     // The second thread joins after the first check that fails, unless it
     // was found not to pay in the last sweeps (see below).
-    bool     dense = false;         // a check failed in this step
-    double   own = 0., waited = 0.; // s, over the shared sweeps of a window
-    unsigned window = 0, missed = 0;
+    bool        dense = false; // a check failed in this step
+    ShareWindow share;
 
     const double tol = p.tolerance;
     result.converged = false;
@@ -278,7 +392,8 @@ namespace slump::dem
       Clock::time_point t0;
       if (shared)
       {
-        workers->start(task[1]);
+        if (workers->start(task[1]))
+          share.restart(); // it was asleep
         ++counters.shared_sweeps;
         t0 = Clock::now();
       }
@@ -291,10 +406,9 @@ namespace slump::dem
           const auto t1   = Clock::now();
           const bool mine = workers->take_over();
           const auto t2   = Clock::now();
-          own += std::chrono::duration<double>(t1 - t0).count();
-          waited += std::chrono::duration<double>(t2 - t1).count();
-          missed += mine;
-          ++window;
+          share.record(std::chrono::duration<double>(t1 - t0).count(),
+                       std::chrono::duration<double>(t2 - t1).count(),
+                       mine);
           if (!mine)
           {
             q[1] = workers->sums;
@@ -303,28 +417,22 @@ namespace slump::dem
         }
         sweep_block(task[block], q[block]);
       }
-      if (window == 32)
+      if (share.full())
       {
-        // Two threads pay when the second one sweeps its block in about
-        // the time the caller sweeps its own. If over 32 sweeps the caller
-        // waited more than a quarter of its own time for it (the worker
-        // was descheduled: more threads than free cores), or swept block 1
-        // itself in half of them (the worker did not get a core), the
+        // Two threads did not pay over the window (ShareWindow): the
         // solver goes on with one thread for 256 dense sweeps, twice as
         // many after each such failure (up to 16,384), half as many after
         // a success (down to 256). The result is the same either way.
-        counters.wait_time += waited;
-        if (p.thread_backoff && (waited > 0.25 * own || 2 * missed > window))
+        if (!share.close(counters) && p.thread_backoff)
         {
-          shared  = false;
+          shared = false;
+          share.restart();
           skip    = backoff;
           backoff = std::min(2 * backoff, 16384u);
           ++counters.backoffs;
         }
         else
           backoff = std::max(backoff / 2, 256u);
-        own = waited = 0.;
-        window = missed = 0;
       }
       else if (dense && !shared && two_threads)
       {
@@ -368,8 +476,9 @@ namespace slump::dem
         shared = two_threads && skip == 0;
       dense = true;
     }
-    counters.wait_time += waited;
-    result.updates = std::uint64_t(result.sweeps) * c.size();
+    share.close(counters);
+    last_step_dense = dense;
+    result.updates  = std::uint64_t(result.sweeps) * c.size();
     return result;
   }
 } // namespace slump::dem

@@ -200,6 +200,8 @@ namespace slump::dem
         << (st.steps ? double(st.sweeps) / st.steps : 0.) << " sweeps/step, "
         << (st.solve_time > 0. ? st.updates / st.solve_time : 0.)
         << " contact updates/s\n";
+    if (sim.parameters().solver.threads > 1)
+      log << thread_report(sim.thread_statistics()) << "\n";
     if (interrupted)
       log << "Interrupted by signal " << signals.received()
           << ": checkpoint written to " << checkpoint_path() << "\n";
@@ -223,6 +225,16 @@ namespace slump::dem
           kernel_name(resolve_kernel(sim.parameters().solver.kernel)));
     s.set("nsgs_threads",
           static_cast<unsigned long>(sim.parameters().solver.threads));
+    if (sim.parameters().solver.threads > 1)
+    {
+      const ThreadStatistics t = sim.thread_statistics();
+      s.set("nsgs_shared_sweeps", static_cast<unsigned long>(t.shared_sweeps));
+      s.set("nsgs_second_thread_share",
+            t.shared_sweeps ? double(t.worker_blocks) / t.shared_sweeps : 0.);
+      s.set("nsgs_wait_per_shared_sweep_s",
+            t.timed_sweeps ? t.wait_time / t.timed_sweeps : 0.);
+      s.set("nsgs_thread_pauses", static_cast<unsigned long>(t.backoffs));
+    }
     s.set("unconverged_steps",
           static_cast<unsigned long>(st.unconverged_steps));
     s.set("detection_time_s", st.detection_time);

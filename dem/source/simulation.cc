@@ -223,12 +223,14 @@ namespace slump::dem
 
     auto &g = contact_graph;
     // The disks' slots, then the three idle slots of the packed blocks
-    // (contact_set.h), then one per wall contact.
+    // (contact_set.h), each alone in its 64-byte cache line (slots n + 2,
+    // n + 4, n + 6 of 32 bytes from a 32-byte aligned start; n + 1, n + 3,
+    // n + 5, n + 7 pad), then one per wall contact.
     const std::uint32_t idle[3]
-      = {std::uint32_t(n), std::uint32_t(n + 1), std::uint32_t(n + 2)};
+      = {std::uint32_t(n + 2), std::uint32_t(n + 4), std::uint32_t(n + 6)};
     contact_set.clear(shifted, idle, g.identity);
-    slots.assign(n + 3, BodySlot{0., 0., 0., 0.});
-    slot_levers.assign(n + 3, BodyLever{0., 0.});
+    slots.assign(n + 8, BodySlot{0., 0., 0., 0.});
+    slot_levers.assign(n + 8, BodyLever{0., 0.});
     for (std::size_t k = 0; k < n; ++k)
     {
       slots[g.slot_of[k]]

@@ -20,8 +20,11 @@
 // The bodies are reached through 32-byte slots (BodySlot): one aligned
 // 256-bit load and store per body in the vector kernels. A disk is the
 // slot the contact graph gives it; then come the three idle slots (one per
-// block of the sweep, so that two threads never write the same one) and
-// one slot per wall contact, so that no two contacts share a wall slot.
+// block of the sweep, so that two threads never write the same one; each
+// in a 64-byte cache line of its own, since the vector kernels store the
+// idle lanes too: two idle slots in one line made the two threads' padded
+// blocks fight for it) and one slot per wall contact, so that no two
+// contacts share a wall slot.
 
 #include <slump/dem/contact_law.h>
 

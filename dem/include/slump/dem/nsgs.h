@@ -89,8 +89,14 @@ namespace slump::dem
     std::uint64_t shared_sweeps = 0;  // sweeps with the second thread asked
     std::uint64_t worker_blocks = 0;  // blocks 1 swept by the second thread
     double        wait_time     = 0.; // s the caller waited for block 1
-    std::uint64_t backoffs      = 0;  // pauses on one thread
+    double        own_time      = 0.; // s the caller swept its block 0
+    std::uint64_t timed_sweeps  = 0;  // the shared sweeps of the two times
+                                      // (the first of each start left out)
+    std::uint64_t backoffs = 0;       // pauses on one thread
   };
+
+  /// One line on how the second thread was used (for the run's log).
+  std::string thread_report(const ThreadStatistics &t);
 
   class NsgsSolver
   {
@@ -121,5 +127,7 @@ namespace slump::dem
     // Dense sweeps left on one thread after two were found not to pay, and
     // the length of the next such pause.
     unsigned skip = 0, backoff = 256;
+    bool     last_step_dense = false; // the last solve needed a check
+                                      // that failed
   };
 } // namespace slump::dem

@@ -138,6 +138,11 @@ namespace slump::dem
     {
       return stats;
     }
+    /// How the second NSGS thread was used since the start of this process.
+    ThreadStatistics thread_statistics() const
+    {
+      return solver.thread_statistics();
+    }
     const ContactSet &contacts() const
     {
       return contact_set;
