@@ -191,8 +191,12 @@ namespace slump::dem
     std::atomic<unsigned>      claimed{0};
     std::atomic<std::uint64_t> swept{0}; // blocks swept by the worker
     std::atomic<bool>          sleeping{false}, stop{false}, nudged{false};
-    BlockTask                  task; // of the current generation
-    QuadSums                   sums;
+    // Set when two threads were found not to pay (a pause): the worker
+    // then sleeps at once instead of spinning, so that it leaves the core
+    // to whatever took it.
+    std::atomic<bool> resting{false};
+    BlockTask         task; // of the current generation
+    QuadSums          sums;
 
     Workers()
     {
@@ -244,7 +248,8 @@ namespace slump::dem
         // on this core if one waits (more threads than cores), and after
         // spin_budget without work, sleep.
         std::this_thread::yield();
-        if (Clock::now() - spin_start < spin_budget)
+        if (!resting.load(std::memory_order_relaxed)
+            && Clock::now() - spin_start < spin_budget)
           continue;
         std::unique_lock<std::mutex> lock(mutex);
         sleeping = true;
@@ -262,6 +267,7 @@ namespace slump::dem
     /// when the first shared sweep starts.
     void wake_early()
     {
+      resting.store(false, std::memory_order_relaxed);
       if (!sleeping.load())
         return;
       {
@@ -275,6 +281,7 @@ namespace slump::dem
     bool start(const BlockTask &t)
     {
       task = t;
+      resting.store(false, std::memory_order_relaxed);
       // Sequentially consistent with the worker's store of sleeping and
       // its load of generation: either it sees the new generation or this
       // sees it sleeping (no lost wake-up).
@@ -427,8 +434,9 @@ namespace slump::dem
         {
           shared = false;
           share.restart();
-          skip    = backoff;
-          backoff = std::min(2 * backoff, 16384u);
+          workers->resting = true;
+          skip             = backoff;
+          backoff          = std::min(2 * backoff, 16384u);
           ++counters.backoffs;
         }
         else
