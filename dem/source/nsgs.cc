@@ -231,9 +231,9 @@ namespace slump::dem
       }
     }
     static constexpr std::chrono::microseconds spin_budget{2000};
-    /// Spin until a generation after seen; after spin_budget without one, sleep
-    /// until woken (by start, or by wake_early, after which it spins
-    /// again).
+    /// Spin until a generation after seen; after spin_budget without one
+    /// (at once when resting), sleep until woken (by start, or by
+    /// wake_early, after which it spins again).
     void wait_for_work(const unsigned seen)
     {
       auto spin_start = Clock::now();
