@@ -166,22 +166,24 @@ namespace
   }
 
   // A problem of two far-apart pairs of disks, one pair in each of the
-  // blocks 0 and 1: its two-thread sweep is the synchronisation alone.
+  // blocks 0 and 1: its two-thread sweep is the synchronisation alone. The
+  // two pairs and the three idle slots lie in cache lines of their own
+  // (slots 0-1, 6-7 and 10, 12, 14; the others unused), as in a simulation.
   void synchronisation_problem(ContactSet &c, SlotVelocities &v)
   {
-    v.assign(7, BodySlot{0., 0., 0., 1.});
-    for (unsigned b = 4; b < 7; ++b)
-      v[b] = BodySlot{0., 0., 0., 0.}; // idle slots
+    v.assign(16, BodySlot{0., 0., 0., 0.});
+    for (const unsigned b : {0u, 1u, 6u, 7u})
+      v[b].inv_mass = 1.;
     v[1].vy                     = -1.;
-    v[3].vy                     = -1.;
-    const std::uint32_t idle[3] = {4, 5, 6};
+    v[7].vy                     = -1.;
+    const std::uint32_t idle[3] = {10, 12, 14};
     c.clear(true, idle);
     const BodyLever lever{0.5, 0.};
     for (unsigned block = 0; block < 2; ++block)
     {
       c.begin_segment(block, 0);
-      c.push_back(2 * block,
-                  2 * block + 1,
+      c.push_back(6 * block,
+                  6 * block + 1,
                   block,
                   0.,
                   1.,

@@ -224,8 +224,8 @@ namespace slump::dem
     auto &g = contact_graph;
     // The disks' slots, then the three idle slots of the packed blocks
     // (contact_set.h), each alone in its 64-byte cache line (slots n + 2,
-    // n + 4, n + 6 of 32 bytes from a 32-byte aligned start; n + 1, n + 3,
-    // n + 5, n + 7 pad), then one per wall contact.
+    // n + 4, n + 6 of 32 bytes from a 32-byte aligned start; n, n + 1,
+    // n + 3, n + 5 and n + 7 unused), then one per wall contact.
     const std::uint32_t idle[3]
       = {std::uint32_t(n + 2), std::uint32_t(n + 4), std::uint32_t(n + 6)};
     contact_set.clear(shifted, idle, g.identity);
