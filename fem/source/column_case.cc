@@ -322,6 +322,15 @@ namespace slump::fem
     return std::nullopt;
   }
 
+  template <int dim>
+  double ColumnCase<dim>::maximum_time_step(const double cap) const
+  {
+    if (stability.stopped_time_step > 0.
+        && monitor->stopped(this->driver().time()))
+      return std::max(cap, stability.stopped_time_step);
+    return cap;
+  }
+
   template <int dim> bool ColumnCase<dim>::mark_cells_for_adaptation()
   {
     return mark_interface_cells(this->driver().get_triangulation(),

@@ -134,6 +134,15 @@ namespace slump::fem
       "End a collapse once the flow has stopped (granular max |u| below "
       "the velocity threshold over a window); the front then creeps by "
       "~1e-5 R0 only (the paper's Fig. 3).");
+    prm.declare_entry(
+      "Maximum time step when stopped",
+      "0",
+      Patterns::Double(0.),
+      "Once a collapse has stopped (as for 'Stop when stopped'), the time "
+      "step may grow (by 'Time stepping/Maximum step growth' a step, within "
+      "the CFL limit) up to this cap instead of 'Time stepping/Maximum time "
+      "step': the deposit only creeps, and the cap that resolves the "
+      "collapse buys nothing there. 0: the driver's cap throughout.");
     prm.leave_subsection();
   }
 
@@ -146,6 +155,7 @@ namespace slump::fem
     window                 = prm.get_double("Window");
     stop_when_stable       = prm.get_bool("Stop when stable");
     stop_when_stopped      = prm.get_bool("Stop when stopped");
+    stopped_time_step      = prm.get_double("Maximum time step when stopped");
     prm.leave_subsection();
     slump::check_entries_of("Stability",
                             [&]()

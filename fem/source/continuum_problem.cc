@@ -304,7 +304,7 @@ namespace slump::fem
     const auto &ts = time_stepping;
     double      dt = ts.initial_time_step;
     if (state.step > 0)
-      dt = std::min({ts.maximum_time_step,
+      dt = std::min({problem_case->maximum_time_step(ts.maximum_time_step),
                      flow->cfl_time_step(ts.cfl),
                      ts.maximum_growth * state.dt_old});
     dt                         = std::min(dt, ts.end_time - state.time);

@@ -2,6 +2,7 @@
 // Newton as defect corrections J dU = R(U), with a backtracking line search
 // for Newton steps and the residual history recorded.
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
 #include <slump/common/errors.h>
@@ -14,6 +15,21 @@
 namespace slump::fem
 {
   using namespace dealii;
+
+  namespace
+  {
+    // |v| restricted to the owned DoFs of @p dofs (one of the
+    // velocity and pressure sets), over all ranks.
+    template <typename VectorType>
+    double
+    restricted_norm(const VectorType &v, const IndexSet &dofs, MPI_Comm comm)
+    {
+      double s = 0.;
+      for (const auto i : dofs)
+        s += v(i) * v(i);
+      return std::sqrt(Utilities::MPI::sum(s, comm));
+    }
+  } // namespace
 
   template <int dim>
   NonlinearSolveStatistics
@@ -29,6 +45,10 @@ namespace slump::fem
     const bool nonlinear_problem
       = material.is_nonlinear() || equations.convection;
     VectorType trial(owned_partitioning, comm), base(owned_partitioning, comm);
+    AndersonAcceleration<VectorType> anderson(
+      nonlinear.method == NonlinearSolverParameters::Method::picard
+        ? nonlinear.anderson_depth
+        : 0);
 
     double residual = 0., tolerance = 0.;
     double previous_residual = 0., previous_forcing = 0.;
@@ -62,6 +82,10 @@ namespace slump::fem
       record.iteration = k;
       record.residual  = residual;
       record.newton    = use_newton;
+      record.momentum_residual
+        = restricted_norm(system_rhs, owned_velocity_dofs, comm);
+      record.continuity_residual
+        = restricted_norm(system_rhs, owned_pressure_dofs, comm);
 
       // A linear problem is solved exactly by one step; its second
       // residual then only checks that.
@@ -102,7 +126,14 @@ namespace slump::fem
                        base,
                        trial,
                        record,
-                       assembly_timer);
+                       assembly_timer,
+                       use_newton ? nullptr : &anderson);
+      // Restarted Anderson acceleration: a mixed iterate that raised the
+      // residual ends the history (the mixing extrapolates the corrections
+      // only while they are in their linear regime; after a jump of the
+      // phase, a reinitialisation say, they are not).
+      if (record.anderson_columns > 0 && residual > record.residual)
+        anderson.reset();
       stats.history.push_back(record);
     }
 
@@ -174,13 +205,15 @@ namespace slump::fem
   }
 
   template <int dim>
-  double NavierStokesSolver<dim>::apply_update(const TimeDiscretisation &td,
-                                               const bool   line_search,
-                                               const double residual,
-                                               VectorType  &base,
-                                               VectorType  &trial,
-                                               NonlinearIterationRecord &record,
-                                               Timer &assembly_timer)
+  double NavierStokesSolver<dim>::apply_update(
+    const TimeDiscretisation         &td,
+    const bool                        line_search,
+    const double                      residual,
+    VectorType                       &base,
+    VectorType                       &trial,
+    NonlinearIterationRecord         &record,
+    Timer                            &assembly_timer,
+    AndersonAcceleration<VectorType> *anderson)
   {
     base                = current;
     double new_residual = residual;
@@ -213,8 +246,13 @@ namespace slump::fem
     }
     else
     {
+      // Picard: x_{k+1} = x_k + dU, or its Anderson mixing with the
+      // earlier corrections of the step.
       trial = base;
-      trial += update;
+      if (anderson)
+        record.anderson_columns = anderson->next(trial, update);
+      else
+        trial += update;
       current = trial;
       assembly_timer.start();
       new_residual = assemble_residual(current, td);
@@ -235,8 +273,11 @@ namespace slump::fem
       std::ostringstream s;
       s << "    nonlinear: |R| ";
       for (const auto &r : stats.history)
-        s << std::setprecision(3) << std::scientific << r.residual
+        s << std::setprecision(3) << std::scientific << r.residual << "("
+          << r.momentum_residual << "," << r.continuity_residual << ")"
           << (r.newton ? "N" : "P")
+          << (r.anderson_columns > 0 ? "A" + std::to_string(r.anderson_columns)
+                                     : "")
           << (r.step_length < 1.
                 ? "(a=" + std::to_string(r.step_length).substr(0, 5) + ")"
                 : "")

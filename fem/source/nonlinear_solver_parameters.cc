@@ -42,6 +42,17 @@ namespace slump::fem
                       Patterns::Bool(),
                       "Backtracking (halving) line search on |R| for Newton "
                       "steps, Armijo constant 1e-4.");
+    prm.declare_entry(
+      "Anderson depth",
+      "0",
+      Patterns::Integer(0, 20),
+      "Anderson acceleration of the Picard iteration (Walker & Ni 2011): the "
+      "next iterate mixes the last Picard solutions with the weights that "
+      "minimise the l2 norm of the combined correction, over this many "
+      "earlier corrections of the same step (0: plain Picard). For a "
+      "yield-stress law the plain Picard iteration contracts at a rate "
+      "close to 1 where the material has yielded (the stress hardly "
+      "changes with the strain rate there).");
     prm.declare_entry("Maximum line search steps",
                       "8",
                       Patterns::Integer(0),
@@ -86,6 +97,7 @@ namespace slump::fem
     newton_switch_tolerance   = prm.get_double("Newton switch tolerance");
     line_search               = prm.get_bool("Line search");
     maximum_line_search_steps = prm.get_integer("Maximum line search steps");
+    anderson_depth            = prm.get_integer("Anderson depth");
     {
       const std::string v = prm.get("SPD safety factor");
       if (v == "auto")

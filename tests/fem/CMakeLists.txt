@@ -2,3 +2,11 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/core_tests.cmake)
 add_subdirectory(level_set)
 add_subdirectory(column)
+
+# Anderson acceleration of the Picard iteration (label unit).
+add_executable(test_anderson_acceleration
+  ${CMAKE_CURRENT_SOURCE_DIR}/nonlinear/test_anderson_acceleration.cc)
+target_link_libraries(test_anderson_acceleration slump_fem GTest::gtest_main)
+slump_setup_target(test_anderson_acceleration)
+gtest_discover_tests(test_anderson_acceleration TEST_PREFIX fem.
+  DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)

@@ -87,6 +87,16 @@ column_run(mpi2_t1 column_collapse.prm --set "Time stepping/End time=1"
 column_check(mpi_runout "column_serial_t1;column_mpi2_t1"
   compare ${_col_out}/serial_t1 ${_col_out}/mpi2_t1 1e-3)
 
+# 5b. With the default nonlinear settings (Picard with Anderson
+#     acceleration) every step meets its tolerance: on the reference case
+#     to t = 1 (level 4), serial and on 2 ranks, and at the reference
+#     resolution until the flow has stopped (run 4).
+column_check(serial_converged column_serial_t1 converged
+  ${_col_out}/serial_t1)
+column_check(mpi2_converged column_mpi2_t1 converged ${_col_out}/mpi2_t1)
+column_check(cohesive_converged column_cohesive converged
+  ${_col_out}/cohesive)
+
 # 6. Checkpoint/restart on the reference case to t = 1 with a checkpoint
 #    every 10 steps: killed (SIGKILL) after its second checkpoint and
 #    resumed, the run ends with the runout of the uninterrupted run to 1e-8;

@@ -318,6 +318,17 @@ def main():
             fail("granular area drift above %g" % area_tol)
         return 0
 
+    if mode == "converged":
+        # Every step of the run met its nonlinear tolerance (the solver's
+        # own criterion, |R| <= 1e-2 max(|R_0|, |L|), the entry's value).
+        s = summary(args[0])
+        print("%s: %d steps, %d not converged, %.2f linearisations a step"
+              % (args[0], s["n_steps"], s["steps_not_converged"],
+                 s["nonlinear_iterations"] / max(s["n_steps"], 1)))
+        if s["steps_not_converged"] != 0:
+            fail("%d steps did not converge" % s["steps_not_converged"])
+        return 0
+
     if mode == "compare":
         a, b, tol = summary(args[0]), summary(args[1]), float(args[2])
         d = abs(a["runout_final"] - b["runout_final"])

@@ -63,6 +63,7 @@ namespace slump::fem
     std::vector<double>        measure() override;
     std::string                progress_note() const override;
     std::optional<std::string> stop_reason() const override;
+    double                     maximum_time_step(double cap) const override;
 
     unsigned int adaptation_interval() const override
     {

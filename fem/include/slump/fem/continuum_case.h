@@ -111,6 +111,14 @@ namespace slump::fem
     {
     }
 
+    /// The largest time step the case allows for the next step, given the
+    /// driver's 'Time stepping/Maximum time step' @p cap (the CFL limit and
+    /// the growth limit apply on top).
+    virtual double maximum_time_step(const double cap) const
+    {
+      return cap;
+    }
+
     // ---- measurements --------------------------------------------------
     /// Columns the case adds to time_series.csv, and their values now.
     virtual std::vector<std::string> series_columns() const

@@ -32,6 +32,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <slump/fem/anderson_acceleration.h>
 #include <slump/fem/boundary_conditions.h>
 #include <slump/fem/equations.h>
 #include <slump/fem/linear_solver.h>
@@ -50,8 +51,13 @@ namespace slump::fem
   /// One nonlinear iteration, for the residual history.
   struct NonlinearIterationRecord
   {
-    unsigned int iteration         = 0;
-    double       residual          = 0.; // |R| before the update
+    unsigned int iteration = 0;
+    double       residual  = 0.; // |R| before the update
+    /// |R| of the momentum and continuity blocks.
+    double momentum_residual   = 0.;
+    double continuity_residual = 0.;
+    /// Earlier corrections mixed in by Anderson acceleration.
+    unsigned int anderson_columns  = 0;
     bool         newton            = false;
     double       step_length       = 1.; // line-search alpha
     unsigned int linear_iterations = 0;
@@ -206,13 +212,14 @@ namespace slump::fem
 
     /// current += alpha update (alpha = 1, or by backtracking when
     /// @p line_search), and the residual there.
-    double apply_update(const TimeDiscretisation &td,
-                        bool                      line_search,
-                        double                    residual,
-                        VectorType               &base,
-                        VectorType               &trial,
-                        NonlinearIterationRecord &record,
-                        dealii::Timer            &assembly_timer);
+    double apply_update(const TimeDiscretisation         &td,
+                        bool                              line_search,
+                        double                            residual,
+                        VectorType                       &base,
+                        VectorType                       &trial,
+                        NonlinearIterationRecord         &record,
+                        dealii::Timer                    &assembly_timer,
+                        AndersonAcceleration<VectorType> *anderson);
 
     /// The residual history (when verbose), and RunFailure for a solve that
     /// did not converge (when asked) or a velocity that diverged.

@@ -35,6 +35,7 @@ namespace slump::fem
     double       newton_switch_tolerance   = 1.;
     bool         line_search               = true;
     unsigned int maximum_line_search_steps = 8;
+    unsigned int anderson_depth            = 0;
     double       spd_safety_factor         = -1.; // < 0: auto
     bool         fail_on_non_convergence   = true;
     double       divergence_velocity       = 1e4;
