@@ -10,7 +10,7 @@
 #   benchmarks/fem_column.sh [--build DIR] [--base-commit COMMIT]
 #                            [--base-tree DIR] [--levels "5 6"]
 #                            [--ranks "1 2"] [--no-base] [--no-7]
-#                            [--set SECTION/ENTRY=VALUE]...
+#                            [--set SECTION/ENTRY=VALUE]... [--out DIR]
 #
 # --set overrides an entry in both builds' runs (it must exist in both
 # schemas, e.g. "Time stepping/End time=0.5" for a quick check).
@@ -24,7 +24,9 @@
 # mesh = setup + adaptation), steps not converged, the front at t = 5, the
 # area drift, and the load average (uptime) just before the run; then the
 # ratios of the current build to the baseline. Writes into
-# DIR/benchmark_column/ (DIR: the current build).
+# DIR/benchmark_column/ (DIR: the current build), or into --out DIR (e.g.
+# a run with --no-base and --set entries of the current build only, kept
+# beside the default one).
 set -e
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build
@@ -35,6 +37,7 @@ ranks="1 2"
 with_base=1
 try7=1
 sets=()
+out=
 while [ $# -gt 0 ]; do
   case $1 in
     --build) build=$2; shift 2 ;;
@@ -45,13 +48,15 @@ while [ $# -gt 0 ]; do
     --no-base) with_base=0; shift ;;
     --no-7) try7=0; shift ;;
     --set) sets+=(--set "$2"); shift 2 ;;
+    --out) out=$2; shift 2 ;;
     *) echo "fem_column.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 build=$(cd "$build" && pwd)
 py=/usr/bin/python3
-out=$build/benchmark_column
+[ -n "$out" ] || out=$build/benchmark_column
 mkdir -p "$out"
+out=$(cd "$out" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 # Ranks yield the core while they wait (the machine may be shared).
