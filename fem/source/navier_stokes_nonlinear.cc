@@ -8,6 +8,7 @@
 #include <slump/common/errors.h>
 #include <slump/fem/navier_stokes.h>
 
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -18,16 +19,25 @@ namespace slump::fem
 
   namespace
   {
-    // |v| restricted to the owned DoFs of @p dofs (one of the
-    // velocity and pressure sets), over all ranks.
+    // The norms of the velocity (momentum) and pressure (continuity)
+    // entries of @p v, over all ranks; @p pressure marks the pressure
+    // entries among the locally owned ones of the blocks, in order.
     template <typename VectorType>
-    double
-    restricted_norm(const VectorType &v, const IndexSet &dofs, MPI_Comm comm)
+    std::array<double, 2> block_norms(const VectorType        &v,
+                                      const std::vector<bool> &pressure,
+                                      MPI_Comm                 comm)
     {
-      double s = 0.;
-      for (const auto i : dofs)
-        s += v(i) * v(i);
-      return std::sqrt(Utilities::MPI::sum(s, comm));
+      double      s[2] = {0., 0.}, total[2] = {0., 0.};
+      std::size_t k = 0;
+      for (unsigned int b = 0; b < v.n_blocks(); ++b)
+      {
+        const auto *x = v.block(b).begin();
+        const auto  n = v.block(b).locally_owned_size();
+        for (std::size_t j = 0; j < n; ++j, ++k)
+          s[pressure[k] ? 1 : 0] += x[j] * x[j];
+      }
+      Utilities::MPI::sum(s, comm, total);
+      return {{std::sqrt(total[0]), std::sqrt(total[1])}};
     }
   } // namespace
 
@@ -82,10 +92,11 @@ namespace slump::fem
       record.iteration = k;
       record.residual  = residual;
       record.newton    = use_newton;
-      record.momentum_residual
-        = restricted_norm(system_rhs, owned_velocity_dofs, comm);
-      record.continuity_residual
-        = restricted_norm(system_rhs, owned_pressure_dofs, comm);
+      {
+        const auto norms = block_norms(system_rhs, local_pressure_mask, comm);
+        record.momentum_residual   = norms[0];
+        record.continuity_residual = norms[1];
+      }
 
       // A linear problem is solved exactly by one step; its second
       // residual then only checks that.

@@ -103,6 +103,15 @@ namespace slump::fem
       = DoFTools::extract_dofs(dof_handler, fe.component_mask(pressure));
     owned_velocity_dofs
       = DoFTools::extract_dofs(dof_handler, fe.component_mask(velocities));
+    local_pressure_mask.clear();
+    start = 0;
+    for (const auto &part : owned_partitioning)
+    {
+      for (const auto i : part)
+        local_pressure_mask.push_back(
+          owned_pressure_dofs.is_element(start + i));
+      start += part.size();
+    }
 
     make_constraints(time);
 

@@ -265,9 +265,13 @@ namespace slump::fem
     const dealii::QGauss<dim>     quadrature;
     const dealii::QGauss<dim - 1> face_quadrature;
 
-    std::vector<dealii::IndexSet>     owned_partitioning, relevant_partitioning;
-    dealii::IndexSet                  owned_dofs, relevant_dofs;
-    dealii::IndexSet                  owned_pressure_dofs, owned_velocity_dofs;
+    std::vector<dealii::IndexSet> owned_partitioning, relevant_partitioning;
+    dealii::IndexSet              owned_dofs, relevant_dofs;
+    dealii::IndexSet              owned_pressure_dofs, owned_velocity_dofs;
+    /// Whether each locally owned entry of the solution's blocks (in
+    /// their storage order) is a pressure DoF: the block norms of the
+    /// residual in one pass.
+    std::vector<bool>                 local_pressure_mask;
     dealii::AffineConstraints<double> constraints, zero_constraints;
     bool                              pressure_pinned = false;
     dealii::types::global_dof_index   pinned_dof      = 0;
