@@ -13,8 +13,8 @@
 
 #pragma once
 
-#include <deal.II/lac/full_matrix.h>
-#include <deal.II/lac/vector.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include <cmath>
 #include <deque>
@@ -65,69 +65,42 @@ namespace slump::fem
       x                    = g;
       const unsigned int m = least_squares(f);
       for (unsigned int j = 0; j < m; ++j)
-        x.add(-gamma[j], dG[dG.size() - m + j]);
+        x.add(-gamma(j), dG[dG.size() - m + j]);
       return m;
     }
 
   private:
     // gamma of the least-squares problem on the newest m differences by
-    // the normal equations (m <= depth is small), dropping the oldest
-    // differences while the Gram matrix is too ill-conditioned for them.
+    // the normal equations (m <= depth is small; Eigen's Cholesky of the
+    // Gram matrix), dropping the oldest differences while the Gram matrix
+    // is too ill-conditioned for them: while a pivot of the factor keeps
+    // less than 1e-10 of its diagonal (nearly dependent differences).
     unsigned int least_squares(const VectorType &f)
     {
       for (unsigned int m = dF.size(); m > 0; --m)
       {
-        const unsigned int         first = dF.size() - m;
-        dealii::FullMatrix<double> M(m, m);
-        dealii::Vector<double>     b(m);
+        const unsigned int first = dF.size() - m;
+        Eigen::MatrixXd    M(m, m);
+        Eigen::VectorXd    b(m);
         for (unsigned int i = 0; i < m; ++i)
         {
           b(i) = dF[first + i] * f;
           for (unsigned int j = 0; j <= i; ++j)
             M(i, j) = M(j, i) = dF[first + i] * dF[first + j];
         }
-        // Cholesky: give up the oldest column when a pivot loses more than
-        // 1e-10 of its diagonal (nearly dependent differences).
-        bool ok = true;
-        for (unsigned int i = 0; i < m && ok; ++i)
-        {
-          const double diagonal = M(i, i);
-          for (unsigned int k = 0; k < i; ++k)
-            M(i, i) -= M(i, k) * M(i, k);
-          if (!(M(i, i) > 1e-10 * diagonal) || !(diagonal > 0.))
-          {
-            ok = false;
-            break;
-          }
-          M(i, i) = std::sqrt(M(i, i));
-          for (unsigned int j = i + 1; j < m; ++j)
-          {
-            for (unsigned int k = 0; k < i; ++k)
-              M(j, i) -= M(j, k) * M(i, k);
-            M(j, i) /= M(i, i);
-          }
-        }
-        if (!ok)
+        const Eigen::LLT<Eigen::MatrixXd> cholesky(M);
+        const Eigen::MatrixXd             L = cholesky.matrixL();
+        bool well_conditioned               = cholesky.info() == Eigen::Success;
+        for (unsigned int i = 0; i < m && well_conditioned; ++i)
+          well_conditioned
+            = M(i, i) > 0. && L(i, i) * L(i, i) > 1e-10 * M(i, i);
+        if (!well_conditioned)
         {
           dF.pop_front();
           dG.pop_front();
           continue;
         }
-        gamma.reinit(m);
-        for (unsigned int i = 0; i < m; ++i)
-        {
-          double s = b(i);
-          for (unsigned int k = 0; k < i; ++k)
-            s -= M(i, k) * gamma(k);
-          gamma(i) = s / M(i, i);
-        }
-        for (unsigned int i = m; i-- > 0;)
-        {
-          double s = gamma(i);
-          for (unsigned int k = i + 1; k < m; ++k)
-            s -= M(k, i) * gamma(k);
-          gamma(i) = s / M(i, i);
-        }
+        gamma = cholesky.solve(b);
         return m;
       }
       return 0;
@@ -137,6 +110,6 @@ namespace slump::fem
     std::deque<VectorType> dF, dG;
     VectorType             f_previous, g_previous;
     bool                   have_previous = false;
-    dealii::Vector<double> gamma;
+    Eigen::VectorXd        gamma;
   };
 } // namespace slump::fem
