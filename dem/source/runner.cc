@@ -228,10 +228,11 @@ namespace slump::dem
     if (sim.parameters().solver.threads > 1)
     {
       const ThreadStatistics t = sim.thread_statistics();
-      s.set("nsgs_shared_sweeps", static_cast<unsigned long>(t.shared_sweeps));
-      s.set("nsgs_second_thread_share",
+      s.set("nsgs_thread_shared_sweeps",
+            static_cast<unsigned long>(t.shared_sweeps));
+      s.set("nsgs_thread_second_share",
             t.shared_sweeps ? double(t.worker_blocks) / t.shared_sweeps : 0.);
-      s.set("nsgs_wait_per_shared_sweep_s",
+      s.set("nsgs_thread_wait_per_sweep_s",
             t.timed_sweeps ? t.wait_time / t.timed_sweeps : 0.);
       s.set("nsgs_thread_pauses", static_cast<unsigned long>(t.backoffs));
     }

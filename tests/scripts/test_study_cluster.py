@@ -33,12 +33,14 @@ STUDIES = [(os.path.join(HERE, "fem_study_small.prm"), local_fem),
             local_dem)]
 # What says where a case ran; and what measures the machine: the compute
 # times (*_time_s: wall_time_s, solve_time_s, ...; the simulated times are
-# t_*) and the rates (*_per_s).
+# t_*), the rates (*_per_s) and how the second NSGS thread was scheduled
+# (nsgs_thread_*: it changes the time, never the result).
 WHERE = {"case_dir", "status", "attempt", "worker", "exit_code", "error"}
 
 
 def machine_dependent(key):
-    return key in WHERE or key.endswith(("_time_s", "_per_s"))
+    return (key in WHERE or key.endswith(("_time_s", "_per_s"))
+            or key.startswith("nsgs_thread_"))
 
 
 def rows_by_case(directory):
