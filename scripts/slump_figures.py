@@ -293,7 +293,24 @@ def fig3(out, rows, thresholds=None):
     ax.set_ylabel("runout")
     ax.legend(fontsize=8)
     if creep:
-        inset.loglog(*zip(*creep), "o-")
+        inset.loglog(*zip(*creep), "o-", label="measured")
+        # The regularised law's creep: a plug of viscosity eta_max under a
+        # load of order rho g H0 moves at ~ stress / eta_max, so v eta_max
+        # is a constant; its geometric mean over the runs and the fitted
+        # exponent of v against eta_max (-1 for that law).
+        positive = [(e, v) for e, v in creep if v > 0. and e > 0.]
+        if len(positive) >= 2:
+            logs = [(math.log(e), math.log(v)) for e, v in positive]
+            mx = sum(a for a, _ in logs) / len(logs)
+            my = sum(b for _, b in logs) / len(logs)
+            slope = (sum((a - mx) * (b - my) for a, b in logs)
+                     / sum((a - mx) ** 2 for a, _ in logs))
+            c = math.exp(my + mx)
+            etas = [e for e, _ in positive]
+            inset.loglog(etas, [c / e for e in etas], "k--",
+                         label=f"{c:.2g} / $\\eta_{{max}}$ (fitted "
+                               f"exponent {slope:.2f})")
+            inset.legend(fontsize=7)
         with open(os.path.join(out, "fig3_creep.json"), "w") as f:
             json.dump([dict(eta_max=e, creep_velocity=v) for e, v in creep],
                       f, indent=2)

@@ -73,6 +73,17 @@ namespace slump
           Patterns::Integer(0, 20),
           "Number of lattice points per direction projected onto the zero "
           "contour in each cut cell for the reinitialisation (0: 2 p + 1).");
+        prm.declare_entry(
+          "Reinitialization keeps cut cells",
+          "true",
+          Patterns::Bool(),
+          "true: the DoFs of the cells cut by the zero contour keep their "
+          "values and only the others receive their signed distance, so the "
+          "contour does not move at all (a corner stays where it is). false: "
+          "every DoF receives its distance; the contour then moves by the "
+          "interpolation error of the distance function, which is largest at "
+          "corners (a convex corner bulges outwards at every "
+          "reinitialisation).");
         prm.declare_entry("Preconditioner",
                           "ILU",
                           Patterns::Selection("ILU|AMG"),
@@ -102,10 +113,12 @@ namespace slump
         reinitialization_interval
           = prm.get_integer("Reinitialization interval");
         reinitialization_samples = prm.get_integer("Reinitialization samples");
-        preconditioner           = prm.get("Preconditioner") == "AMG"
-                                     ? Preconditioner::amg
-                                     : Preconditioner::ilu;
-        linear_solver_tolerance  = prm.get_double("Linear solver tolerance");
+        reinitialization_keeps_cut_cells
+          = prm.get_bool("Reinitialization keeps cut cells");
+        preconditioner          = prm.get("Preconditioner") == "AMG"
+                                    ? Preconditioner::amg
+                                    : Preconditioner::ilu;
+        linear_solver_tolerance = prm.get_double("Linear solver tolerance");
         AssertThrow(linear_solver_tolerance > 0.,
                     ExcMessage(
                       "Level set: 'Linear solver tolerance' must be > 0."));
@@ -532,6 +545,22 @@ namespace slump
     // Zero contour sampling and geometric reinitialisation
     // ------------------------------------------------------------------
 
+    namespace
+    {
+      /// A cell is cut by the zero contour when its nodal values of phi
+      /// change sign (or touch zero without being all zero).
+      bool is_cut(const Vector<double> &values)
+      {
+        const double min_value
+          = *std::min_element(values.begin(), values.end());
+        const double max_value
+          = *std::max_element(values.begin(), values.end());
+        return min_value <= 0. && max_value >= 0.
+               && !(min_value == 0. && max_value == 0.);
+      }
+    } // namespace
+
+
     template <int dim>
     std::vector<typename LevelSet<dim>::InterfaceSample>
     LevelSet<dim>::local_interface_samples() const
@@ -564,12 +593,7 @@ namespace slump
         if (cell->is_locally_owned())
         {
           cell->get_dof_values(current, values);
-          const double min_value
-            = *std::min_element(values.begin(), values.end());
-          const double max_value
-            = *std::max_element(values.begin(), values.end());
-          if (!(min_value <= 0. && max_value >= 0.)
-              || (min_value == 0. && max_value == 0.))
+          if (!is_cut(values))
             continue;
 
           const AffineCellMap<dim> map(cell);
@@ -676,6 +700,31 @@ namespace slump
     }
 
 
+    template <int dim>
+    void LevelSet<dim>::keep_cut_cell_values(VectorType        &updated,
+                                             std::vector<bool> &done) const
+    {
+      // Ghost cells count too: an owned DoF on the boundary of a cut cell
+      // that another rank owns must keep its value as well.
+      std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
+      Vector<double>                       values(fe.n_dofs_per_cell());
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() || cell->is_ghost())
+        {
+          cell->get_dof_values(current, values);
+          if (!is_cut(values))
+            continue;
+          cell->get_dof_indices(dof_indices);
+          for (const auto g : dof_indices)
+            if (locally_owned.is_element(g))
+            {
+              done[locally_owned.index_within_set(g)] = true;
+              updated(g)                              = current(g);
+            }
+        }
+    }
+
+
     template <int dim> void LevelSet<dim>::reinitialize()
     {
       const std::vector<InterfaceSample> samples = gather_interface_samples();
@@ -715,6 +764,8 @@ namespace slump
       const std::vector<Point<dim>> &unit_points = fe.get_unit_support_points();
       std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
       std::vector<bool> done(locally_owned.n_elements(), false);
+      if (parameters.reinitialization_keeps_cut_cells)
+        keep_cut_cell_values(updated, done);
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
         {

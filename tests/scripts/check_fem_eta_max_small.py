@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """ctest study.fem_eta_max_small: Fig. 3 at reduced size - the reference
-column (l_c/H0 = 0.1) at finest level 4 to t = 5 for eta_max = 10 and 1000,
-through the study driver (fem_eta_max_small.prm).
+column (l_c/H0 = 0.1) at finest level 4 to t = 5 for eta_max = 10, 100 and
+1000, through the study driver (fem_eta_max_small.prm).
 
 What the physics says, and the tolerances (rho = g = H0 = 1):
 - eta = min(..., eta_max): where the material would be rigid it is a fluid
@@ -9,21 +9,23 @@ What the physics says, and the tolerances (rho = g = H0 = 1):
   strain rate <= rho g H0 / eta_max, i.e. velocities <= rho g H0^2 / eta_max
   (0.1 for eta_max = 10, 1e-3 for 1000). Once the collapse has stopped
   (t ~ 3.5), the granular max |u| is that creep: it must be below the bound
-  and scale as 1/eta_max. Measured at t = 5: 9.5e-3 and 9.9e-5, a ratio of
-  96 against 100; the test allows a ratio of 100 within a factor 2 (the
-  creeping region and its load differ slightly between the two runs).
-- The low cap creeps further: the front of eta_max = 10 must be ahead at
-  t = 5 (measured 2.4921 against 2.4553, +0.037; +0.018 at level 5), and
-  its final front velocity (fig3's fit over t = 4-5) larger (measured
-  1.5e-2 against 1.4e-3). The lead must stay below the creep bound
-  integrated over the run, (1/10 - 1/1000) * 5 = 0.5, and above 0.01, half
-  the lead gained after the flow has stopped (t = 3.45-5: 0.020, the creep
-  at ~1e-2 for 1.5 time units).
-- eta_max = 1000 is in the paper's converged range (eta_max >= 100): its
-  front must equal the eta_max = 100 level-4 value of the mesh table
-  (doc/column.md: 2.4554) within 0.005 (level 5 measured 2.4122 against
-  2.4136 for 1000 and 100: 1.4e-3; 0.005 is an eighth of the level 4-5 mesh
-  difference, 0.042).
+  and scale as 1/eta_max. Measured at t = 5: 9.9e-3, 1.02e-3 and 1.02e-4;
+  the test allows the eta_max ratios (100 and 10) within a factor 2 (the
+  creeping region and its load differ slightly between the runs).
+- The front's final velocity (fig3's fit over t = 4-5) is that creep too,
+  with no numerical floor: it must fall with eta_max at least as fast as
+  1/eta_max allows within a factor 2 (measured 2.3e-3, 7.4e-5, 2.1e-6 at
+  this level; 5.3e-4, 5.1e-5, 5.1e-6 for 100, 1000, 1e4 at level 5). A floor
+  from the interface capturing (a reinitialisation that moves the contour
+  moved this front by ~1e-3 every 20 steps, whatever eta_max) fails this.
+- The low cap creeps further: the front of eta_max = 10 must be ahead of
+  that of 1000 at t = 5 (measured +0.011), by less than the creep bound
+  integrated over the run, (1/10 - 1/1000) * 5 = 0.5.
+- eta_max >= 100 is the paper's converged range (Lagree et al. 2011: the
+  deposit does not depend on eta_max above 100): the fronts of 100 and 1000
+  must agree within 0.005 (0.25 % of R0 = 2; measured 2.7e-4), which is
+  also the creep bound for eta_max = 100 integrated over the 0.5 time units
+  of slow flow before the stop, 0.5 * rho g H0^2 / 100.
 """
 import json
 import os
@@ -33,7 +35,8 @@ from study_check import check, read_csv, run_study
 
 rows = run_study("fem_eta_max_small", sys.argv[1], jobs=2)
 by_eta = {float(r["Material model/mu(I)/Maximum viscosity"]): r for r in rows}
-check(set(by_eta) == {10.0, 1000.0}, f"runs for eta_max = {sorted(by_eta)}")
+check(set(by_eta) == {10.0, 100.0, 1000.0},
+      f"runs for eta_max = {sorted(by_eta)}")
 
 
 def end_velocity(r):
@@ -48,18 +51,23 @@ for eta, r in sorted(by_eta.items()):
     check(v[eta] < 1.0 / eta, f"eta_max = {eta:g}: granular max |u| at "
           f"t = 5 {v[eta]:.3g} below the creep bound rho g H0^2/eta_max = "
           f"{1 / eta:.3g}")
-ratio = v[10.0] / v[1000.0]
-check(50 <= ratio <= 200, f"creep velocity ratio {ratio:.1f} = 100 (the "
-      "eta_max ratio) within a factor 2")
-x10 = float(by_eta[10.0]["runout_final"])
-x1000 = float(by_eta[1000.0]["runout_final"])
-check(0.01 < x10 - x1000 < 0.5, f"eta_max = 10 creeps further: front "
-      f"{x10:.4f} vs {x1000:.4f} (lead {x10 - x1000:.4f} in (0.01, 0.5))")
-check(abs(x1000 - 2.4554) < 0.005, f"eta_max = 1000: front {x1000:.4f} = "
-      "the eta_max = 100 level-4 value 2.4554 within 0.005")
+for lo, hi in ((10.0, 1000.0), (100.0, 1000.0)):
+    ratio, expected = v[lo] / v[hi], hi / lo
+    check(expected / 2 <= ratio <= 2 * expected,
+          f"creep velocity ratio {ratio:.1f} (eta_max {lo:g} / {hi:g}) = "
+          f"{expected:g} (the eta_max ratio) within a factor 2")
+x = {eta: float(r["runout_final"]) for eta, r in by_eta.items()}
+check(0. < x[10.0] - x[1000.0] < 0.5, f"eta_max = 10 creeps further: front "
+      f"{x[10.0]:.4f} vs {x[1000.0]:.4f} (lead {x[10.0] - x[1000.0]:.4f} "
+      "in (0, 0.5))")
+check(abs(x[1000.0] - x[100.0]) < 0.005, f"eta_max = 1000: front "
+      f"{x[1000.0]:.5f} = that of 100, {x[100.0]:.5f}, within 0.005")
 creep = {c["eta_max"]: c["creep_velocity"] for c in
          json.load(open("fem_eta_max_small/fig3_creep.json"))}
-check(creep[10.0] > creep[1000.0], f"fig3 final front velocity "
-      f"{creep[10.0]:.3g} (eta_max = 10) > {creep[1000.0]:.3g} (1000)")
+for lo, hi in ((10.0, 1000.0), (100.0, 1000.0)):
+    fall = creep[lo] / max(creep[hi], 1e-300)
+    check(fall >= (hi / lo) / 2, f"fig3 final front velocity "
+          f"{creep[lo]:.3g} (eta_max = {lo:g}) / {creep[hi]:.3g} ({hi:g}) = "
+          f"{fall:.3g} >= half the eta_max ratio {hi / lo:g}")
 check(os.path.exists("fem_eta_max_small/fig3_runout_eta_max.png"),
       "fig3 written")

@@ -154,6 +154,7 @@ TEST(PhaseIndicator, Blending)
                               "  set Viscosity averaging = harmonic\n"
                               "  set Smoothing width = 2\n"
                               "  set Reinitialization interval = 7\n"
+                              "  set Reinitialization keeps cut cells = false\n"
                               "end\n");
   LevelSetParameters parameters;
   parameters.parse_parameters(prm);
@@ -161,6 +162,7 @@ TEST(PhaseIndicator, Blending)
             PhaseIndicator::ViscosityAveraging::harmonic);
   EXPECT_DOUBLE_EQ(parameters.phase.smoothing_width, 2.);
   EXPECT_EQ(parameters.reinitialization_interval, 7u);
+  EXPECT_FALSE(parameters.reinitialization_keeps_cut_cells);
 
   // Bad input names the entry: a zero smoothing width is rejected by
   // parse_parameters, a BDF order of 3 by the entry's pattern.
@@ -213,8 +215,10 @@ TEST(LevelSet, ReinitializationRecoversDistance)
   const double h = 2. / 32.;
   const double r = 0.5;
 
+  // Every DoF reset to its distance, the cut cells' too.
   LevelSetParameters parameters;
-  LevelSet<2>        level_set(tria, parameters);
+  parameters.reinitialization_keeps_cut_cells = false;
+  LevelSet<2> level_set(tria, parameters);
   level_set.setup_dofs();
   // x^2 + y^2 - r^2 is in the Q2 space: its zero contour is the exact
   // circle, and |grad phi| = 2|x| = 1 only on the circle of radius 1/2.
@@ -268,6 +272,107 @@ TEST(LevelSet, ReinitializationRecoversDistance)
   EXPECT_GT(std::abs(paraboloid.value(Point<2>(0., 0.))
                      - exact.value(Point<2>(0., 0.))),
             0.1);
+}
+
+
+// ---------------------------------------------------------------------------
+// (c') Reinitialisation that keeps the cut cells: the contour does not move
+// ---------------------------------------------------------------------------
+
+namespace
+{
+  // Sampled zero contour, area and largest ||grad phi| - 1| over the cells
+  // whose centre lies between 2.5 h and 4 h from the exact interface (no DoF
+  // of a cut cell there) and more than 1.5 h from the ridges |x| = |y| of
+  // the square's distance (where no polynomial follows its kink), before and
+  // after one reinitialisation that keeps the cut cells.
+  struct KeptContour
+  {
+    std::vector<Point<2>> points_before, points_after;
+    double                area_before, area_after, far_gradient_error;
+  };
+
+  KeptContour reinitialize_keeping_cut_cells(const Function<2> &phi0,
+                                             const Function<2> &exact,
+                                             const double       h,
+                                             const bool         skip_ridges)
+  {
+    parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
+    GridGenerator::hyper_cube(tria, -1., 1.);
+    tria.refine_global(5);
+    LevelSetParameters parameters; // keeps the cut cells by default
+    LevelSet<2>        level_set(tria, parameters);
+    level_set.setup_dofs();
+    level_set.set_initial_condition(phi0);
+    KeptContour result;
+    result.points_before = level_set.interface_points();
+    result.area_before   = level_set.granular_area();
+    level_set.reinitialize();
+    result.points_after = level_set.interface_points();
+    result.area_after   = level_set.granular_area();
+
+    const QGauss<2>           quadrature(3);
+    FEValues<2>               fe_values(level_set.get_mapping(),
+                          level_set.get_fe(),
+                          quadrature,
+                          update_gradients);
+    std::vector<Tensor<1, 2>> gradients(quadrature.size());
+    double                    error = 0.;
+    for (const auto &cell : level_set.get_dof_handler().active_cell_iterators())
+    {
+      const Point<2> c = cell->center();
+      const double   d = std::abs(exact.value(c));
+      if (!cell->is_locally_owned() || d < 2.5 * h || d > 4. * h
+          || (skip_ridges
+              && std::abs(std::abs(c[0]) - std::abs(c[1])) < 1.5 * h))
+        continue;
+      fe_values.reinit(cell);
+      fe_values.get_function_gradients(level_set.solution(), gradients);
+      for (const auto &g : gradients)
+        error = std::max(error, std::abs(g.norm() - 1.));
+    }
+    result.far_gradient_error = Utilities::MPI::max(error, MPI_COMM_WORLD);
+    return result;
+  }
+} // namespace
+
+TEST(LevelSet, ReinitializationKeepingCutCellsLeavesTheContour)
+{
+  const double h = 2. / 32.;
+  // The paraboloid of the test above (|grad phi| from 0.63 to 1.4 within
+  // 3 h of the circle) and the square [-0.5, 0.5]^2, whose four convex
+  // corners the Q2 interpolant of a distance cannot follow.
+  const double                              r = 0.5;
+  const ScalarFunctionFromFunctionObject<2> paraboloid(
+    [r](const Point<2> &p) { return p.square() - r * r; });
+  const SignedDistanceSphere<2> circle(Point<2>(), r);
+  const SignedDistanceBox<2> square(Point<2>(-0.5, -0.5), Point<2>(0.5, 0.5));
+
+  for (const bool corners : {false, true})
+  {
+    const KeptContour k
+      = corners ? reinitialize_keeping_cut_cells(square, square, h, true)
+                : reinitialize_keeping_cut_cells(paraboloid, circle, h, false);
+    // phi_h is unchanged on every cut cell, so the contour sampled there
+    // (the same Newton projections of the same polynomial) is the same to
+    // the last bit, and so is the area of {phi_h < 0}, up to the summation
+    // order of the cells.
+    ASSERT_EQ(k.points_before.size(), k.points_after.size());
+    double moved = 0.;
+    for (unsigned int i = 0; i < k.points_before.size(); ++i)
+      moved = std::max(moved, k.points_before[i].distance(k.points_after[i]));
+    if (root())
+      std::cout << (corners ? "square" : "circle") << ": contour moved by "
+                << moved << ", area " << k.area_before << " -> " << k.area_after
+                << ", ||grad phi| - 1| <= " << k.far_gradient_error
+                << " beyond 2.5 h" << std::endl;
+    EXPECT_EQ(moved, 0.);
+    EXPECT_NEAR(k.area_after, k.area_before, 1e-14);
+    // Beyond the cut cells and their neighbours phi is the distance again,
+    // up to its Q2 interpolation error (~h^2 / r^2 on the circle; exact
+    // along the square's straight sides away from the ridges).
+    EXPECT_LT(k.far_gradient_error, 0.05);
+  }
 }
 
 

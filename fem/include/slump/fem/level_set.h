@@ -29,12 +29,19 @@
 //   samples (found by an R-tree query of the nearest samples, gathered over
 //   all MPI ranks). The sign is never changed, so a DoF cannot cross the
 //   interface; the values near the interface are exact distances to the
-//   old zero contour up to the tangent-disk error kappa r^2/2 (r ~ h/5), so
-//   the contour of the reinitialised interpolant moves only by the
-//   interpolation error of the distance function (a small fraction of a
-//   cell, tests/fem/level_set). The BDF history vector is shifted by the
-//   same correction (phi^{n-1} += phi^n_new - phi^n) so that the discrete
-//   time derivative is not polluted by the reinitialisation.
+//   old zero contour up to the tangent-disk error kappa r^2/2 (r ~ h/5).
+//   By default the DoFs of the cells the contour cuts keep their values
+//   (only the others receive their distance): phi_h on a cut cell is then
+//   unchanged, so the zero contour, which lies in the cut cells only, does
+//   not move at all. Resetting the cut cells too (the other choice) moves
+//   the contour by the interpolation error of the distance function, which
+//   is small on a smooth interface but not at a corner: there the distance
+//   has a kink that no polynomial follows, and a convex corner (the top of
+//   a standing column) bulges outwards by about 3e-3 of its height at
+//   every reinitialisation (doc/level_set.md). The BDF history vector is
+//   shifted by the same correction (phi^{n-1} += phi^n_new - phi^n) so
+//   that the discrete time derivative is not polluted by the
+//   reinitialisation.
 //   Limitation: cells must be parallelograms/parallelepipeds (affine
 //   mapping), as produced by subdivided hyper-rectangles and their
 //   refinements.
@@ -82,14 +89,18 @@ namespace slump
         amg
       };
 
-      unsigned int   fe_degree                 = 2;
-      unsigned int   bdf_order                 = 2;
-      double         supg_factor               = 1.;
-      unsigned int   reinitialization_interval = 10;
-      unsigned int   reinitialization_samples  = 0; // 0: 2 fe_degree + 1
-      Preconditioner preconditioner            = Preconditioner::ilu;
-      double         linear_solver_tolerance   = 1e-10;
-      unsigned int   max_linear_iterations     = 1000;
+      unsigned int fe_degree                 = 2;
+      unsigned int bdf_order                 = 2;
+      double       supg_factor               = 1.;
+      unsigned int reinitialization_interval = 10;
+      unsigned int reinitialization_samples  = 0; // 0: 2 fe_degree + 1
+      /// Keep the values of phi on the cells the zero contour cuts when
+      /// reinitialising (only the other DoFs receive their distance), so
+      /// that the contour does not move at all.
+      bool           reinitialization_keeps_cut_cells = true;
+      Preconditioner preconditioner                   = Preconditioner::ilu;
+      double         linear_solver_tolerance          = 1e-10;
+      unsigned int   max_linear_iterations            = 1000;
       PhaseIndicator phase;
 
       /// Declares the subsection "Level set" and its entries.
@@ -318,6 +329,12 @@ namespace slump
 
       /// All ranks' samples.
       std::vector<InterfaceSample> gather_interface_samples() const;
+
+      /// Copies phi into `updated` on every locally owned DoF of a cell cut
+      /// by the zero contour and marks it done (reinitialisation that keeps
+      /// the contour).
+      void keep_cut_cell_values(VectorType        &updated,
+                                std::vector<bool> &done) const;
 
       void assemble_system(const double dt, const VelocityEvaluator &velocity);
 
