@@ -375,8 +375,80 @@ def mesh_table(out, rows, thresholds=None):
     return path
 
 
+def threshold_levels(out, rows, thresholds=None):
+    """The threshold H_c/l_c of a bisection per finest mesh level against
+    the finest cell h, with the theory lines of slump-theory --map at the
+    study's l_c (Eq. 3 = Davis's wedge, the invariant law's wedge and log
+    spiral), and its extrapolation to h = 0: first order from the two finest
+    levels (x_0 = 2 x_h - x_2h for halved cells), and, with three levels,
+    the observed order p = log2(d_coarse / d_fine) when the differences
+    shrink. Writes threshold_levels.json."""
+    cell = {}
+    for r in _done(rows):
+        level, h = _num(r, "Mesh refinement/Maximum level"), _num(r, "finest_cell")
+        if level is not None and h:
+            cell[int(level)] = h
+    lc = None
+    for r in _done(rows):
+        if _num(r, "height_initial") and _num(r, "cohesive_length_over_H0"):
+            lc = _num(r, "height_initial") * _num(r, "cohesive_length_over_H0")
+            break
+    pts = []
+    for t in thresholds or []:
+        level = _num(t, "Mesh refinement/Maximum level")
+        if level is None or "error" in t or int(level) not in cell or not lc:
+            continue
+        pts.append((int(level), cell[int(level)], float(t["threshold"]) / lc,
+                    float(t["uncertainty"]) / lc))
+    pts.sort()
+    summary = dict(l_c=lc, levels=[dict(level=l, finest_cell=h, H_c_over_l_c=v,
+                                        uncertainty=u)
+                                   for l, h, v, u in pts])
+    fig, ax = plt.subplots(figsize=(5, 4))
+    if pts:
+        ax.errorbar([p[1] for p in pts], [p[2] for p in pts],
+                    yerr=[p[3] for p in pts], fmt="o", capsize=3,
+                    label="continuum (bisection)")
+    if len(pts) >= 2:
+        (_, h1, x1, u1), (_, h0, x0, u0) = pts[-2], pts[-1]
+        first = x0 + (x0 - x1) * h0 / (h1 - h0)
+        summary["extrapolated_first_order"] = first
+        summary["extrapolated_uncertainty"] = abs(first - x0) + u0 + u1
+        ax.plot([0, h0, h1], [first, x0, x1], "C0:", lw=1,
+                label=f"first order to h = 0: {first:.2f}")
+    if len(pts) >= 3:
+        d_coarse, d_fine = pts[-3][2] - pts[-2][2], pts[-2][2] - pts[-1][2]
+        if d_coarse * d_fine > 0 and abs(d_fine) < abs(d_coarse):
+            order = math.log(abs(d_coarse / d_fine), 2)
+            summary["observed_order"] = order
+            summary["extrapolated_observed_order"] = (
+                pts[-1][2] - d_fine / (2 ** order - 1))
+    mu = _static_friction(rows[0]) if rows else 0.38
+    r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
+    theory = theory_csv("map", mu_s=mu, width=r0, far_side="symmetry plane",
+                        map_max=lc or 0.2, map_rows=2) if lc else None
+    if theory:
+        top = theory[-1]
+        for key, color, style, label in (
+                ("H_c", "k", "--", "Eq. 3 = Davis wedge"),
+                ("H_c_invariant", "C1", ":", "2-D invariant wedge"),
+                ("H_c_spiral_invariant", "C2", "-",
+                 "2-D invariant log spiral")):
+            ax.axhline(top[key] / lc, ls=style, color=color, lw=1,
+                       label=f"{label}: {top[key] / lc:.2f}")
+            summary[key + "_over_l_c"] = top[key] / lc
+    ax.set_xlabel("finest cell h (same unit as $H_0$)")
+    ax.set_ylabel(r"$H_c / \ell_c$")
+    ax.set_xlim(left=0)
+    ax.legend(fontsize=7)
+    with open(os.path.join(out, "threshold_levels.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    return _save(fig, out, "threshold_levels.png")
+
+
 FIGURES = dict(fig3=fig3, fig5=fig5, fig6=fig6, fig9=fig9, fig10=fig10,
-               fig12=fig12, mesh_table=mesh_table)
+               fig12=fig12, mesh_table=mesh_table,
+               threshold_levels=threshold_levels)
 
 
 def make(name, out, rows, thresholds=None):

@@ -59,7 +59,7 @@ namespace slump
   {
     const double P = std::max(pressure, 0.);
     if (P <= 0.)
-      return yield_stress;
+      return cohesion_without_pressure ? yield_stress : 0.;
     return yield_stress + friction(inertial_number(strain_rate, P)) * P;
   }
 
@@ -74,8 +74,10 @@ namespace slump
     // With dI/dgd = I/gd and dI/dP = -I/(2P):
     //   d eta_p / d gd = (mu'(I) I P / gd - (tau_c + mu P) / gd) / gd,
     //   d eta_p / d P  = (mu(I) - mu'(I) I / 2) / gd.
-    double eta_p = yield_stress / gd, deta_p_dgd = -yield_stress / (gd * gd),
-           deta_p_dp = 0.;
+    const double tau_0
+      = cohesion_without_pressure || P > 0. ? yield_stress : 0.;
+    double eta_p      = tau_0 / gd;
+    double deta_p_dgd = -tau_0 / (gd * gd), deta_p_dp = 0.;
     if (P > 0.)
     {
       const double I   = gd * grain_diameter / std::sqrt(P / density);
@@ -194,6 +196,17 @@ namespace slump
                       "minimum: eta = min(max(eta_p, eta_min), eta_max), the "
                       "paper's Eq. 10; harmonic: eta = 1/(1/(eta_p + eta_min) "
                       "+ 1/eta_max), smooth (continuous derivative).");
+    prm.declare_entry(
+      "Strength without pressure",
+      "cohesion",
+      Selection("cohesion|none"),
+      "What resists shear where the total pressure is not positive (P = "
+      "max(p, 0) = 0). cohesion: the cohesive yield stress, eta_p = tau_c / "
+      "gamma_dot (Eq. 8 as written); none: no plastic strength (eta_p = 0, "
+      "the floor eta_min applies), as the reference Basilisk code of this "
+      "case, which evaluates the rheology only where p > 0. Matters in "
+      "tension, where a cohesive column starts to fail near its free "
+      "surface.");
   }
 
   namespace
@@ -252,6 +265,8 @@ namespace slump
       minimum_viscosity = std::sqrt(std::pow(grain_diameter, 3));
     minimum_strain_rate = prm.get_double("Minimum strain rate");
     cap = prm.get("Viscosity cap") == "harmonic" ? Cap::harmonic : Cap::minimum;
+    cohesion_without_pressure
+      = prm.get("Strength without pressure") == "cohesion";
     if (!has_relative_entries())
       check();
   }

@@ -127,6 +127,36 @@ TEST(MuIRheology, ClippedPressureHasNoPressureDerivative)
   EXPECT_EQ(v.derivative_wrt_pressure, 0.);
 }
 
+TEST(MuIRheology, NoStrengthWithoutPressure)
+{
+  // The reference code's choice: where p <= 0 no plastic strength, so the
+  // viscosity is the floor; where p > 0 the law is unchanged.
+  auto r                      = paper_rheology(0.05);
+  r.minimum_viscosity         = 1e-3;
+  const auto with             = r.viscosity(0.5, 0.2);
+  r.cohesion_without_pressure = false;
+  const auto tension          = r.viscosity(0.5, -1.);
+  EXPECT_DOUBLE_EQ(tension.viscosity, 1e-3);
+  EXPECT_TRUE(tension.floored);
+  EXPECT_EQ(tension.derivative_wrt_strain_rate, 0.);
+  EXPECT_EQ(r.shear_stress(0.5, -1.), 0.);
+  EXPECT_DOUBLE_EQ(r.viscosity(0.5, 0.).viscosity, 1e-3);
+  const auto compressed = r.viscosity(0.5, 0.2);
+  EXPECT_DOUBLE_EQ(compressed.viscosity, with.viscosity);
+  EXPECT_DOUBLE_EQ(compressed.derivative_wrt_pressure,
+                   with.derivative_wrt_pressure);
+
+  // The entry.
+  dealii::ParameterHandler prm;
+  slump::MuIRheology::declare_parameters(prm);
+  prm.parse_input_from_string("set Strength without pressure = none\n");
+  slump::MuIRheology parsed;
+  parsed.parse_parameters(prm);
+  EXPECT_FALSE(parsed.cohesion_without_pressure);
+  EXPECT_ANY_THROW(
+    prm.parse_input_from_string("set Strength without pressure = some\n"));
+}
+
 TEST(MuIRheology, BadParametersAreRejected)
 {
   auto r            = paper_rheology();

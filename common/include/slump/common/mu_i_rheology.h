@@ -19,6 +19,11 @@
 // invariant |tau| = sqrt(tau:tau / 2) = eta gamma_dot = tau_c + mu(I) P
 // wherever the viscosity is neither capped nor floored.
 //
+// Where p <= 0 the law as written keeps the cohesive part, eta_plastic =
+// tau_c / gamma_dot; the reference code (a Basilisk example of this case)
+// evaluates the rheology only where p > 0 and gives such points no plastic
+// strength. Both are offered (`cohesion_without_pressure`).
+//
 // At gamma_dot = 0 the plastic viscosity is undefined; the choice is
 // explicit: the strain rate is floored at `minimum_strain_rate` (> 0) before
 // eta_plastic is evaluated, which returns the cap eta_max whenever
@@ -62,6 +67,12 @@ namespace slump
     double minimum_viscosity   = 0.;    // eta_min (floor)
     double minimum_strain_rate = 1e-12; // floor of gamma_dot at 0
     Cap    cap                 = Cap::minimum;
+    /// Where p <= 0 (P = 0): true keeps the cohesive strength,
+    /// eta_plastic = tau_c / gamma_dot (Eq. 8 as written); false gives no
+    /// plastic strength there (eta_plastic = 0, so the floor eta_min
+    /// applies), as the reference code, which evaluates the rheology only
+    /// where p > 0.
+    bool cohesion_without_pressure = true;
 
     MuIRheology() = default;
 
