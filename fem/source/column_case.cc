@@ -317,6 +317,9 @@ namespace slump::fem
     if (monitor->get_verdict() == StabilityMonitor::Verdict::stable
         && stability.stop_when_stable)
       return std::string("stable verdict");
+    if (monitor->get_verdict() == StabilityMonitor::Verdict::collapse
+        && stability.stop_when_collapsed)
+      return std::string("collapse verdict");
     if (stability.stop_when_stopped && monitor->stopped(this->driver().time()))
       return std::string("flow stopped");
     return std::nullopt;

@@ -135,6 +135,15 @@ namespace slump::fem
       "the velocity threshold over a window); the front then creeps by "
       "~1e-5 R0 only (the paper's Fig. 3).");
     prm.declare_entry(
+      "Stop when collapsed",
+      "false",
+      Patterns::Bool(),
+      "End the run as soon as the verdict 'collapse' is reached (the "
+      "displacement above its threshold): that verdict is final, so a "
+      "threshold study (bisection on the verdict) loses nothing by it and "
+      "saves the rest of every collapse; the deposit, runout and rupture "
+      "angle are then those of that moment, not of the final state.");
+    prm.declare_entry(
       "Maximum time step when stopped",
       "0",
       Patterns::Double(0.),
@@ -155,6 +164,7 @@ namespace slump::fem
     window                 = prm.get_double("Window");
     stop_when_stable       = prm.get_bool("Stop when stable");
     stop_when_stopped      = prm.get_bool("Stop when stopped");
+    stop_when_collapsed    = prm.get_bool("Stop when collapsed");
     stopped_time_step      = prm.get_double("Maximum time step when stopped");
     prm.leave_subsection();
     slump::check_entries_of("Stability",

@@ -87,6 +87,14 @@ column_run(mpi2_t1 column_collapse.prm --set "Time stepping/End time=1"
 column_check(mpi_runout "column_serial_t1;column_mpi2_t1"
   compare ${_col_out}/serial_t1 ${_col_out}/mpi2_t1 1e-3)
 
+# 5a. 'Stop when collapsed' (for threshold studies: the collapse verdict is
+#     final) ends the reference case at the first step whose displacement
+#     exceeds 0.05 H0.
+column_run(collapse_stop column_collapse.prm
+  --set "Stability/Stop when collapsed=true")
+column_check(collapse_stop_at_verdict column_collapse_stop
+  collapse_stop ${_col_out}/collapse_stop 0.05)
+
 # 5b. With the default nonlinear settings (Picard with Anderson
 #     acceleration) every step meets its tolerance: on the reference case
 #     to t = 1 (level 4), serial and on 2 ranks, and at the reference

@@ -318,6 +318,27 @@ def main():
             fail("granular area drift above %g" % area_tol)
         return 0
 
+    if mode == "collapse_stop":
+        # 'Stop when collapsed': the run ends at the step whose displacement
+        # first exceeds the threshold D_c, so D_c < D <= D_c + (the largest
+        # velocity of the run) x (the largest step) / H0, the most one step
+        # can add.
+        out, threshold = args[0], float(args[1])
+        s, rows = summary(out), series(out)
+        H0 = s["height_initial"]
+        step_bound = (max(r["max_velocity"] for r in rows)
+                      * max(r["dt"] for r in rows) / H0)
+        D = s["max_displacement"] / H0
+        print("stop when collapsed: stop '%s' at t = %.4g, verdict %s, "
+              "displacement %.4f H0 in (%g, %.4f]"
+              % (s["stop_reason"], s["t_end"], s["verdict"], D, threshold,
+                 threshold + step_bound))
+        if s["verdict"] != "collapse" or s["stop_reason"] != "collapse verdict":
+            fail("not stopped at the collapse verdict")
+        if not threshold < D <= threshold + step_bound:
+            fail("not stopped at the first step past the threshold")
+        return 0
+
     if mode == "converged":
         # Every step of the run met its nonlinear tolerance (the solver's
         # own criterion, |R| <= 1e-2 max(|R_0|, |L|), the entry's value).

@@ -43,6 +43,7 @@ namespace slump::fem
     double window                 = 0.25; // in sqrt(R0 / g)
     bool   stop_when_stable       = true;
     bool   stop_when_stopped      = false;
+    bool   stop_when_collapsed    = false;
     double stopped_time_step      = 0.; // 0: the driver's cap throughout
 
     static void declare_parameters(dealii::ParameterHandler &prm);
