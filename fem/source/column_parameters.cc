@@ -132,8 +132,9 @@ namespace slump::fem
       "false",
       Patterns::Bool(),
       "End a collapse once the flow has stopped (granular max |u| below "
-      "the velocity threshold over a window); the front then creeps by "
-      "~1e-5 R0 only (the paper's Fig. 3).");
+      "the velocity threshold over a window); the front then only creeps, "
+      "at the regularised law's ~stress / eta_max (5e-4 sqrt(g R0) at "
+      "eta_max = 100 for the paper's Fig. 4 case, doc/column.md).");
     prm.declare_entry(
       "Stop when collapsed",
       "false",
