@@ -388,11 +388,7 @@ def threshold_levels(out, rows, thresholds=None):
         level, h = _num(r, "Mesh refinement/Maximum level"), _num(r, "finest_cell")
         if level is not None and h:
             cell[int(level)] = h
-    lc = None
-    for r in _done(rows):
-        if _num(r, "height_initial") and _num(r, "cohesive_length_over_H0"):
-            lc = _num(r, "height_initial") * _num(r, "cohesive_length_over_H0")
-            break
+    lc = next((p[0] for p in map(_column_point, _done(rows)) if p), None)
     pts = []
     for t in thresholds or []:
         level = _num(t, "Mesh refinement/Maximum level")
