@@ -361,26 +361,65 @@ namespace slump::fem
       }
     }
 
-    // The residual and load of a cell in the FESystem's local order.
+    // The diagonal of the cell's Picard operator at the state st (the
+    // scale of each residual entry, see NavierStokesSolver::
+    // jacobi_scaled_norm):
+    //   D(N_a e_c) = sum_q (rho a0 N_a^2 + eta (|grad N_a|^2 + (d_c N_a)^2))
+    //                JxW,
+    // the mass and viscous terms of J (convection is no scale of its own);
+    // for the pressure D(M_a) = sum_q |M_a| JxW / h, with h = |K|^(1/dim),
+    // so that D^-1 R_p = (div u) h is a velocity like D^-1 R_u.
     template <int dim>
-    void copy_to_local_vectors(const TaylorHoodReference<dim> &ref,
-                               const VelocityNodes<dim>       &ru,
-                               const VelocityNodes<dim>       &lu,
-                               const PressureNodes<dim>       &rp,
-                               Vector<double>                 &local_rhs,
-                               Vector<double>                 &local_load)
+    void
+    add_point_diagonal(const TaylorHoodReference<dim> &ref,
+                       const CellGeometry<dim>        &geometry,
+                       const double                    a0,
+                       const std::array<typename QuadratureState<dim>::Point,
+                                        TaylorHoodReference<dim>::n_q> &st,
+                       VelocityNodes<dim>                              &du,
+                       PressureNodes<dim>                              &dp)
+    {
+      constexpr unsigned int nq     = TaylorHoodReference<dim>::n_q;
+      double                 volume = 0.;
+      for (unsigned int q = 0; q < nq; ++q)
+        volume += geometry.JxW[q];
+      const double inverse_h = 1. / std::pow(volume, 1. / dim);
+      for (auto &d : du)
+        d.fill(0.);
+      dp.fill(0.);
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        const double JxW  = geometry.JxW[q];
+        const double mass = st[q].rho * a0 * JxW;
+        const double eta  = st[q].eta * JxW;
+        const auto  &g    = geometry.gu[q];
+        for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_u; ++a)
+        {
+          double gg = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            gg += g[d][a] * g[d][a];
+          const double N = ref.Nu[q][a];
+          for (unsigned int c = 0; c < dim; ++c)
+            du[c][a] += mass * N * N + eta * (gg + g[c][a] * g[c][a]);
+        }
+        for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_p; ++a)
+          dp[a] += std::abs(ref.Np[q][a]) * JxW * inverse_h;
+      }
+    }
+
+    // Velocity and pressure node values of a cell (a residual, a load, a
+    // diagonal) in the FESystem's local order.
+    template <int dim>
+    void copy_to_local_vector(const TaylorHoodReference<dim> &ref,
+                              const VelocityNodes<dim>       &u,
+                              const PressureNodes<dim>       &p,
+                              Vector<double>                 &local)
     {
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_u; ++a)
-        {
-          local_rhs(ref.velocity_dof[c][a])  = ru[c][a];
-          local_load(ref.velocity_dof[c][a]) = lu[c][a];
-        }
+          local(ref.velocity_dof[c][a]) = u[c][a];
       for (unsigned int a = 0; a < TaylorHoodReference<dim>::n_p; ++a)
-      {
-        local_rhs(ref.pressure_dof[a])  = rp[a];
-        local_load(ref.pressure_dof[a]) = 0.;
-      }
+        local(ref.pressure_dof[a]) = p[a];
     }
   } // namespace
 
@@ -433,8 +472,9 @@ namespace slump::fem
     const R               &ref      = reference;
     const bool             unsteady = !td.steady;
 
-    system_rhs  = 0.;
-    load_vector = 0.;
+    system_rhs        = 0.;
+    load_vector       = 0.;
+    residual_diagonal = 0.;
     FEValues<dim>       fe_values(mapping,
                             fe,
                             quadrature,
@@ -459,11 +499,13 @@ namespace slump::fem
     const auto oo_values   = read_values(old_old);
     auto       rhs_values  = write_values(system_rhs);
     auto       load_values = write_values(load_vector);
+    auto       diag_values = write_values(residual_diagonal);
 
-    VelocityNodes<dim>                   ul, uo, uoo, ru, lu;
-    PressureNodes<dim>                   pl, po, poo, rp;
-    PointTensors<dim>                    dudt;
-    Vector<double>                       local_rhs(ndc), local_load(ndc);
+    VelocityNodes<dim>       ul, uo, uoo, ru, lu, du;
+    PressureNodes<dim>       pl, po, poo, rp, dp;
+    const PressureNodes<dim> no_pressure_load{};
+    PointTensors<dim>        dudt;
+    Vector<double> local_rhs(ndc), local_load(ndc), local_diagonal(ndc);
     std::vector<types::global_dof_index> dof_indices(ndc);
 
     const auto &cells = cell_data.cells();
@@ -498,7 +540,11 @@ namespace slump::fem
                                lu,
                                rp);
 
-      copy_to_local_vectors<dim>(ref, ru, lu, rp, local_rhs, local_load);
+      add_point_diagonal<dim>(
+        ref, geometry, unsteady ? td.a0 : 0., state.cells[ci], du, dp);
+      copy_to_local_vector<dim>(ref, ru, rp, local_rhs);
+      copy_to_local_vector<dim>(ref, lu, no_pressure_load, local_load);
+      copy_to_local_vector<dim>(ref, du, dp, local_diagonal);
       add_open_boundary_traction(
         c.cell, td.time, fe_face_values, local_rhs, local_load);
 
@@ -506,6 +552,7 @@ namespace slump::fem
       {
         add_vector(cell_data, c, local_rhs, rhs_values);
         add_vector(cell_data, c, local_load, load_values);
+        add_vector(cell_data, c, local_diagonal, diag_values);
       }
       else
       {
@@ -517,14 +564,36 @@ namespace slump::fem
         zero_constraints.distribute_local_to_global(local_load,
                                                     dof_indices,
                                                     load_vector);
+        zero_constraints.distribute_local_to_global(local_diagonal,
+                                                    dof_indices,
+                                                    residual_diagonal);
       }
     }
     state.valid = true;
 
     system_rhs.compress(VectorOperation::add);
     load_vector.compress(VectorOperation::add);
-    load_norm = load_vector.l2_norm();
+    residual_diagonal.compress(VectorOperation::add);
+    load_norm            = load_vector.l2_norm();
+    scaled_residual_norm = jacobi_scaled_norm(system_rhs);
+    scaled_load_norm     = jacobi_scaled_norm(load_vector);
     return system_rhs.l2_norm();
+  }
+
+  template <int dim>
+  double NavierStokesSolver<dim>::jacobi_scaled_norm(const VectorType &v) const
+  {
+    double sum = 0.;
+    for (unsigned int b = 0; b < v.n_blocks(); ++b)
+    {
+      const auto *x = v.block(b).begin();
+      const auto *d = residual_diagonal.block(b).begin();
+      const auto  n = v.block(b).locally_owned_size();
+      for (std::size_t j = 0; j < n; ++j)
+        if (d[j] > 0.)
+          sum += (x[j] / d[j]) * (x[j] / d[j]);
+    }
+    return std::sqrt(Utilities::MPI::sum(sum, comm));
   }
 
   namespace
@@ -867,6 +936,10 @@ namespace slump::fem
   template double
   NavierStokesSolver<3>::assemble_residual(const VectorType &,
                                            const TimeDiscretisation &);
+  template double
+  NavierStokesSolver<2>::jacobi_scaled_norm(const VectorType &) const;
+  template double
+  NavierStokesSolver<3>::jacobi_scaled_norm(const VectorType &) const;
   template void
   NavierStokesSolver<2>::assemble_matrix(const TimeDiscretisation &,
                                          Linearisation);

@@ -60,7 +60,7 @@ namespace slump::fem
         ? nonlinear.anderson_depth
         : 0);
 
-    double residual = 0., tolerance = 0.;
+    double residual = 0., tolerance = 0., scaled_tolerance = 0.;
     double previous_residual = 0., previous_forcing = 0.;
     assembly_timer.start();
     residual = assemble_residual(current, td);
@@ -87,6 +87,12 @@ namespace slump::fem
         tolerance = std::max(nonlinear.absolute_tolerance,
                              nonlinear.relative_tolerance
                                * std::max(residual, load_norm));
+        // The same test on the Jacobi-scaled residual, which weighs every
+        // phase alike (see NonlinearSolverParameters).
+        scaled_tolerance
+          = std::max(nonlinear.absolute_tolerance,
+                     nonlinear.relative_tolerance
+                       * std::max(scaled_residual_norm, scaled_load_norm));
       }
       NonlinearIterationRecord record;
       record.iteration = k;
@@ -97,12 +103,17 @@ namespace slump::fem
         record.momentum_residual   = norms[0];
         record.continuity_residual = norms[1];
       }
+      record.scaled_residual = scaled_residual_norm;
+      const bool residual_small
+        = residual <= tolerance
+          && (!nonlinear.jacobi_scaled_test
+              || scaled_residual_norm <= scaled_tolerance);
 
       // A linear problem is solved exactly by one step; its second
       // residual then only checks that.
-      if (residual <= tolerance || (!nonlinear_problem && k == 1))
+      if (residual_small || (!nonlinear_problem && k == 1))
       {
-        stats.converged = residual <= tolerance || !nonlinear_problem;
+        stats.converged = residual_small || !nonlinear_problem;
         stats.history.push_back(record);
         break;
       }
@@ -181,8 +192,13 @@ namespace slump::fem
                                                             residual,
                                                             previous_residual,
                                                             previous_forcing);
+    // The floor is also below the residual itself: an iteration that the
+    // Jacobi-scaled test asks for, with |R| already below the tolerance,
+    // still gets a solve (an inexact one, with kept factors, would stop at
+    // once on |R| and leave the light phase as it is).
     request.absolute_tolerance
-      = linear_solver.parameters().nonlinear_tolerance_fraction * tolerance;
+      = linear_solver.parameters().nonlinear_tolerance_fraction
+        * std::min(tolerance, residual);
     request.laplace_scale = td.a0;
     previous_forcing      = request.relative_tolerance;
     previous_residual     = residual;
@@ -285,8 +301,8 @@ namespace slump::fem
       s << "    nonlinear: |R| ";
       for (const auto &r : stats.history)
         s << std::setprecision(3) << std::scientific << r.residual << "("
-          << r.momentum_residual << "," << r.continuity_residual << ")"
-          << (r.newton ? "N" : "P")
+          << r.momentum_residual << "," << r.continuity_residual << ";"
+          << r.scaled_residual << ")" << (r.newton ? "N" : "P")
           << (r.anderson_columns > 0 ? "A" + std::to_string(r.anderson_columns)
                                      : "")
           << (r.step_length < 1.

@@ -154,6 +154,7 @@ namespace slump::fem
     system_rhs.reinit(owned_partitioning, comm);
     update.reinit(owned_partitioning, comm);
     load_vector.reinit(owned_partitioning, comm);
+    residual_diagonal.reinit(owned_partitioning, comm);
 
     cell_data.reinit(
       dof_handler, zero_constraints, system_matrix, current, system_rhs);

@@ -25,11 +25,26 @@ namespace slump::fem
                       Patterns::Double(0.),
                       "Converged when |R| <= max(absolute, relative "
                       "max(|R_0|, |L|)), R_0 the initial residual, L the "
-                      "load vector (rho g + f, v) + <t, v>.");
+                      "load vector (rho g + f, v) + <t, v>; the same for "
+                      "the Jacobi-scaled residual (see Jacobi-scaled test).");
     prm.declare_entry("Absolute tolerance",
                       "1e-12",
                       Patterns::Double(0.),
                       "Absolute floor of the residual norm.");
+    prm.declare_entry(
+      "Jacobi-scaled test",
+      "true",
+      Patterns::Bool(),
+      "Converged only when, in addition, the Jacobi-scaled residual |D^-1 R| "
+      "(D: the diagonal of the Picard operator, rho a0 |N|^2 + eta "
+      "|grad N|^2 for the velocity, the cell's |M| / h for the pressure) "
+      "satisfies the same test against max(|D^-1 R_0|, |D^-1 L|). |R| weighs "
+      "each node by its phase's density and viscosity (the air's are 1e-3 "
+      "and 1e-6 of the grains' in the column): a step can pass on |R| with "
+      "the air's velocity wrong by the whole extrapolation error, so a "
+      "standing column's air drifts (to 2e-2 by t = 5 at level 5, against "
+      "2.6e-3 converged); D^-1 R is the velocity correction each node asks "
+      "for, in every phase alike. false: the |R| test alone.");
     prm.declare_entry("Newton switch tolerance",
                       "1",
                       Patterns::Double(0.),
@@ -95,6 +110,7 @@ namespace slump::fem
     relative_tolerance        = prm.get_double("Relative tolerance");
     absolute_tolerance        = prm.get_double("Absolute tolerance");
     newton_switch_tolerance   = prm.get_double("Newton switch tolerance");
+    jacobi_scaled_test        = prm.get_bool("Jacobi-scaled test");
     line_search               = prm.get_bool("Line search");
     maximum_line_search_steps = prm.get_integer("Maximum line search steps");
     anderson_depth            = prm.get_integer("Anderson depth");

@@ -49,6 +49,23 @@ column_run(stable_early column_stable.prm)
 column_check(stable_early_stop column_stable_early
   stable ${_col_out}/stable_early 0.02 --early 2)
 
+# 2a. A column at rest stays quiet: the same column at the reference
+#     resolution (level 5) to t = 5, no early stop. Once the initial
+#     transient is over (t > 1) the fastest point anywhere, air included,
+#     moves at most 3 times the fastest grain: the air is only dragged by
+#     the grains' creep (converged solves: a ratio of 1.7, the same with
+#     the nonlinear tolerance at 1e-4 and at 1e-6; 2.2 with the file's 1e-2
+#     and the Jacobi-scaled test), whereas a step accepted
+#     on |R| alone leaves the air's velocity to the extrapolation, which
+#     drifts to 12.6 times the grains by t = 5 ('Nonlinear solver/Jacobi-
+#     scaled test', doc/column.md). The granular area is conserved (an
+#     incompressible column at rest) to 5e-4 (measured 3.5e-5).
+column_run(stable_quiet column_stable.prm
+  --set "Mesh refinement/Maximum level=5"
+  --set "Stability/Stop when stable=false")
+column_check(stable_quiet_air column_stable_quiet
+  quiet ${_col_out}/stable_quiet 1 3 5e-4)
+
 # 3. The dry column (tau_c = 0), aspect ratio a = H0/R0 = 0.5, to t = 5.
 #    Published 2-D results for small a: (R_inf - R0)/R0 = lambda a with
 #    lambda = 1.2 (Lube et al. 2005, JFM 508, quasi-2-D channel, a < 1.8;

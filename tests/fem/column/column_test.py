@@ -3,6 +3,7 @@
 
     column_test.py run     EXE BASE.prm OUT [--np N] [--set SECTION/ENTRY=VALUE]...
     column_test.py stable  OUT TOLERANCE [--early T]
+    column_test.py quiet   OUT AFTER RATIO AREA_TOLERANCE
     column_test.py dry     OUT LOW HIGH
     column_test.py cohesive OUT ANGLE_TOLERANCE DEFORMATION_TOLERANCE AREA_TOLERANCE
     column_test.py compare OUT_A OUT_B TOLERANCE
@@ -277,6 +278,29 @@ def main():
                 fail("no early 'stable' verdict (stop: %s)" % s["stop_reason"])
             if s["t_end"] > limit:
                 fail("decided only at t = %g > %g" % (s["t_end"], limit))
+        return 0
+
+    if mode == "quiet":
+        # A standing column: after t = AFTER the fastest point anywhere (air
+        # included) moves at most RATIO times the fastest grain (the air is
+        # only dragged by the grains' creep), and the granular area is kept
+        # to AREA_TOLERANCE (relative).
+        out, after, ratio, area_tol = args[0], *map(float, args[1:4])
+        s, rows = summary(out), series(out)
+        late = [r for r in rows if r["time"] > after]
+        if not late:
+            fail("no step after t = %g" % after)
+        field = max(r["max_velocity"] for r in late)
+        grains = max(r["granular_max_velocity"] for r in late)
+        drift = max(abs(r["area_drift"]) for r in rows)
+        print("standing column after t = %g (to %g): max |u| %.3e, granular "
+              "%.3e (ratio %.2f, bound %g); area drift %.2e (bound %g)"
+              % (after, s["t_end"], field, grains, field / grains, ratio,
+                 drift, area_tol))
+        if field > ratio * grains:
+            fail("the field moves faster than %g times the grains" % ratio)
+        if drift > area_tol:
+            fail("granular area drift above %g" % area_tol)
         return 0
 
     if mode == "dry":

@@ -56,6 +56,8 @@ namespace slump::fem
     /// |R| of the momentum and continuity blocks.
     double momentum_residual   = 0.;
     double continuity_residual = 0.;
+    /// |D^-1 R|: the Jacobi-scaled residual (a velocity).
+    double scaled_residual = 0.;
     /// Earlier corrections mixed in by Anderson acceleration.
     unsigned int anderson_columns  = 0;
     bool         newton            = false;
@@ -190,8 +192,13 @@ namespace slump::fem
     /// Assemble the residual R(U) and the load vector, keeping the state
     /// and the material at every quadrature point (the linearisation point
     /// of the next assemble_matrix()); returns |R| with constrained entries
-    /// zero; sets load_norm.
+    /// zero; sets load_norm, and the Jacobi-scaled norms scaled_residual_norm
+    /// and scaled_load_norm (D the diagonal of the Picard operator there).
     double assemble_residual(const VectorType &U, const TimeDiscretisation &td);
+
+    /// |D^-1 v| over the entries with a diagonal (the constrained ones have
+    /// none), D = residual_diagonal.
+    double jacobi_scaled_norm(const VectorType &v) const;
 
     /// The matrix of the linearisation at the state of the last
     /// assemble_residual() (and the Schur-complement matrices for FGMRES).
@@ -280,8 +287,13 @@ namespace slump::fem
     VectorType current, old, old_old; // ghosted
     VectorType system_rhs, update;    // owned
     /// The load (rho g + f, v) + <traction, v>: the scale of the residual.
-    VectorType     load_vector;
-    double         load_norm = 0.;
+    VectorType load_vector;
+    double     load_norm = 0.;
+    /// The diagonal D of the Picard operator at the last residual's state
+    /// (rho a0 |N_a|^2 + eta (|grad N_a|^2 + (d_c N_a)^2) for the velocity,
+    /// sum |M_a| / h for the pressure), and |D^-1 R|, |D^-1 L| there.
+    VectorType     residual_diagonal;
+    double         scaled_residual_norm = 0., scaled_load_norm = 0.;
     VectorType     evaluation_point; // ghosted (line search)
     PhaseEvaluator phase_evaluator;  // empty: single phase
 

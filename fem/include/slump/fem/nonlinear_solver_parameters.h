@@ -15,7 +15,12 @@
 //           eta. A backtracking line search on |R| globalises the step.
 // The iteration stops when |R| <= max(absolute tolerance, relative
 // tolerance max(|R_0|, |L|)), with R_0 the residual of the initial guess
-// and L the load vector (rho g + f, v) + <t, v>.
+// and L the load vector (rho g + f, v) + <t, v>, and (by default) when the
+// same holds for the Jacobi-scaled residual |D^-1 R|: |R| weighs each
+// node by its density and viscosity, so in a two-phase flow it hardly sees
+// the light phase; D^-1 R, with D the diagonal of the Picard operator, is
+// the velocity correction each node's own equation asks for, in every
+// phase alike.
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -33,6 +38,7 @@ namespace slump::fem
     double       relative_tolerance        = 1e-8;
     double       absolute_tolerance        = 1e-12;
     double       newton_switch_tolerance   = 1.;
+    bool         jacobi_scaled_test        = true;
     bool         line_search               = true;
     unsigned int maximum_line_search_steps = 8;
     unsigned int anderson_depth            = 0;
