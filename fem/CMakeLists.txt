@@ -36,6 +36,7 @@ add_library(slump_fem
   source/nonlinear_solver_parameters.cc
   source/output.cc
   source/phase_indicator.cc
+  source/rupture_line.cc
   source/single_phase_case.cc
   source/time_stepping.cc
 )

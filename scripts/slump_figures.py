@@ -442,9 +442,97 @@ def threshold_levels(out, rows, thresholds=None):
     return _save(fig, out, "threshold_levels.png")
 
 
+def _rupture_key(threshold, window):
+    """summary.json key of the rupture angle for a threshold factor and a
+    detection window (0 or None: the whole run), as slump-fem writes it."""
+    w = "run" if not window else f"{window:g}"
+    return f"rupture_angle_deg_thr{threshold:g}_win{w}"
+
+
+def rupture_sensitivity(out, rows, thresholds=None, reference=(1., 0.25),
+                        eta_reference=100.):
+    """The rupture angle against mu_s, as a function of what it is measured
+    with: the detection window (threshold 1e-2 sqrt(g R0)), the threshold
+    (window t <= 0.25) and eta_max (both at those), dry (top) and cohesive
+    (bottom), against Eq. 5 (Coulomb), Arthur's angle and the velocity
+    characteristics of a non-dilatant material (45 deg). Writes
+    rupture_sensitivity.md, the table of every angle."""
+    eta_key = "Material model/mu(I)/Maximum viscosity"
+    done = [r for r in _done(rows) if _num(r, eta_key) is not None]
+    lcs = sorted({_num(r, "cohesive_length_over_H0") or 0. for r in done})
+    etas = sorted({_num(r, eta_key) for r in done})
+    thresholds_f = sorted({float(k.split("_thr")[1].split("_win")[0])
+                           for r in done for k in r
+                           if k.startswith("rupture_angle_deg_thr")})
+    windows = sorted({(0. if k.endswith("_winrun")
+                       else float(k.split("_win")[1]))
+                      for r in done for k in r
+                      if k.startswith("rupture_angle_deg_thr")},
+                     key=lambda w: w if w > 0 else math.inf)
+    theory = theory_csv("table", table_min=0.15, table_max=0.75, table_rows=13)
+    fig, axes = plt.subplots(len(lcs), 3, figsize=(13, 3.6 * len(lcs)),
+                             squeeze=False, sharey=True)
+
+    def curve(ax, lc, eta, threshold, window, label, style):
+        pts = sorted((_static_friction(r), _num(r, _rupture_key(threshold,
+                                                                window)))
+                     for r in done
+                     if (_num(r, "cohesive_length_over_H0") or 0.) == lc
+                     and _num(r, eta_key) == eta)
+        pts = [p for p in pts if p[1] is not None]
+        if pts:
+            ax.plot(*zip(*pts), style, label=label, ms=4)
+
+    t_ref, w_ref = reference
+    for i, lc in enumerate(lcs):
+        kind = "dry" if lc == 0 else f"$\\ell_c/H_0$ = {lc:g}"
+        for j, (title, series) in enumerate([
+                (f"{kind}: window (threshold {t_ref:g}e-2)",
+                 [(eta_reference, t_ref, w,
+                   "whole run" if not w else f"t <= {w:g}") for w in windows]),
+                (f"{kind}: threshold (t <= {w_ref:g})",
+                 [(eta_reference, t, w_ref, f"{t:g}e-2 $\\sqrt{{gR_0}}$")
+                  for t in thresholds_f]),
+                (f"{kind}: $\\eta_{{max}}$ (threshold {t_ref:g}e-2, "
+                 f"t <= {w_ref:g})",
+                 [(e, t_ref, w_ref, f"$\\eta_{{max}}$ = {e:g}")
+                  for e in etas])]):
+            ax = axes[i][j]
+            for k, (eta, t, w, label) in enumerate(series):
+                curve(ax, lc, eta, t, w, label, "o-" if k % 2 else "s-")
+            _plot_theory(ax, theory, "mu_s", [
+                ("alpha_deg", "r--", "Eq. 5 (Coulomb)"),
+                ("alpha_arthur_deg", "b-.", "Arthur"),
+                ("alpha_roscoe_deg", "k-", r"Roscoe ($\psi$ = 0)")])
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel(r"$\mu_s$")
+            if j == 0:
+                ax.set_ylabel(r"rupture angle $\alpha$ (deg)")
+            ax.legend(fontsize=7)
+    lines = ["| l_c/H0 | eta_max | mu_s | Eq. 5 | "
+             + " | ".join(f"{t:g}x, {'run' if not w else w}"
+                          for t in thresholds_f for w in windows) + " |",
+             "|" + "---|" * (4 + len(thresholds_f) * len(windows))]
+    for r in sorted(done, key=lambda r: (_num(r, "cohesive_length_over_H0")
+                                         or 0., _num(r, eta_key),
+                                         _static_friction(r))):
+        def f(v):
+            return "-" if v is None else f"{v:.1f}"
+        lines.append(
+            f"| {_num(r, 'cohesive_length_over_H0') or 0:g} | "
+            f"{_num(r, eta_key):g} | {_static_friction(r):g} | "
+            f"{f(_num(r, 'rupture_angle_eq5_deg'))} | "
+            + " | ".join(f(_num(r, _rupture_key(t, w)))
+                         for t in thresholds_f for w in windows) + " |")
+    with open(os.path.join(out, "rupture_sensitivity.md"), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return _save(fig, out, "rupture_sensitivity.png")
+
+
 FIGURES = dict(fig3=fig3, fig5=fig5, fig6=fig6, fig9=fig9, fig10=fig10,
                fig12=fig12, mesh_table=mesh_table,
-               threshold_levels=threshold_levels)
+               threshold_levels=threshold_levels,
+               rupture_sensitivity=rupture_sensitivity)
 
 
 def make(name, out, rows, thresholds=None):

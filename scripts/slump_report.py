@@ -172,6 +172,15 @@ class Report:
                              " deg")
             self.figure(d, "fig5_rupture_angle.png",
                         f"Fig. 5: rupture angle against mu_s ({when})")
+        d = self.study("fem_rupture_sensitivity")
+        if d and os.path.exists(os.path.join(d, "rupture_sensitivity.md")):
+            self.figure(d, "rupture_sensitivity.png",
+                        "Rupture angle against mu_s for each detection "
+                        "window, threshold and eta_max")
+            self.sections.append(
+                "**Rupture angle sensitivity** (level 5; angles in deg per "
+                "threshold factor of 1e-2 sqrt(g R0) and detection window)"
+                "\n\n" + open(os.path.join(d, "rupture_sensitivity.md")).read())
         d = self.study("fem_mesh")
         if d and os.path.exists(os.path.join(d, "mesh_table.md")):
             self.sections.append("**Mesh study** (reference case, t = 5)\n\n"

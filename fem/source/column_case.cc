@@ -415,6 +415,7 @@ namespace slump::fem
     const auto &run     = this->driver().run_context();
     const auto  surface = measurements->free_surface();
     line                = measurements->rupture_line();
+    rupture_table       = measurements->rupture_table();
     finest_cell         = level_set->minimal_cell_edge();
     corner              = measurements->corner_deformation(line,
                                               output.corner_margin
@@ -453,6 +454,17 @@ namespace slump::fem
     summary.set("rupture_line_base_x",
                 measured(line.measurable, line.intercept));
     summary.set("rupture_rows", (unsigned long)line.rows);
+    for (const auto &entry : rupture_table)
+    {
+      std::ostringstream key;
+      key << "rupture_angle_deg_thr" << entry.threshold_factor << "_win";
+      if (entry.window > 0.)
+        key << entry.window;
+      else
+        key << "run";
+      summary.set(key.str(),
+                  measured(entry.line.measurable, entry.line.angle_deg));
+    }
     summary.set("corner_tracers", (unsigned long)corner.tracers);
     summary.set("corner_rms_deformation",
                 measured(corner.measurable, corner.rms_residual));

@@ -6,7 +6,6 @@
 
 #include <slump/fem/column_measurements.h>
 
-#include <Eigen/Dense>
 #include <slump/fem/column_two_phase_material.h>
 
 #include <algorithm>
@@ -44,6 +43,9 @@ namespace slump::fem
         lattice_points.emplace_back((i + 0.5) * geometry.column_width / nx,
                                     (j + 0.5) * geometry.column_height / ny);
     max_speed.assign(lattice_points.size(), 0.);
+    first_time.assign(lattice_points.size()
+                        * output.rupture_threshold_factors.size(),
+                      std::numeric_limits<double>::infinity());
     tracers = lattice_points;
   }
 
@@ -268,15 +270,26 @@ namespace slump::fem
   template <int dim>
   void ColumnMeasurements<dim>::update(const double t, const double dt)
   {
-    if (output.rupture_detection_time <= 0.
-        || t <= output.rupture_detection_time * (1. + 1e-12))
-    {
-      std::vector<double> phi;
-      const auto          u = velocities(lattice_points, &phi);
-      for (unsigned int k = 0; k < lattice_points.size(); ++k)
-        if (phi[k] < 0.)
-          max_speed[k] = std::max(max_speed[k], u[k].norm() / velocity_scale);
-    }
+    const bool in_detection_time
+      = output.rupture_detection_time <= 0.
+        || t <= output.rupture_detection_time * (1. + 1e-12);
+    const auto         &factors = output.rupture_threshold_factors;
+    std::vector<double> phi;
+    const auto          u = velocities(lattice_points, &phi);
+    for (unsigned int k = 0; k < lattice_points.size(); ++k)
+      if (phi[k] < 0.)
+      {
+        const double speed = u[k].norm() / velocity_scale;
+        if (in_detection_time)
+          max_speed[k] = std::max(max_speed[k], speed);
+        for (unsigned int m = 0; m < factors.size(); ++m)
+        {
+          double &first = first_time[k * factors.size() + m];
+          if (speed >= factors[m] * output.rupture_threshold
+              && first == std::numeric_limits<double>::infinity())
+            first = t;
+        }
+      }
     const auto ut = velocities(tracers, nullptr);
     for (unsigned int k = 0; k < tracers.size(); ++k)
     {
@@ -287,49 +300,48 @@ namespace slump::fem
     }
   }
 
+  template <int dim>
+  std::vector<double> ColumnMeasurements<dim>::row_heights() const
+  {
+    std::vector<double> y(output.rupture_samples_y);
+    for (unsigned int j = 0; j < y.size(); ++j)
+      y[j] = lattice_points[j * output.rupture_samples_x][1];
+    return y;
+  }
+
   template <int dim> RuptureLine ColumnMeasurements<dim>::rupture_line() const
   {
-    const unsigned int nx  = output.rupture_samples_x,
-                       ny  = output.rupture_samples_y;
-    const double        dx = geometry.column_width / nx;
-    std::vector<double> xs, ys;
-    for (unsigned int j = 0; j < ny; ++j)
-    {
-      unsigned int first_moving = nx;
-      for (unsigned int i = 0; i < nx; ++i)
-        if (max_speed[j * nx + i] >= output.rupture_threshold)
-        {
-          first_moving = i;
-          break;
-        }
-      // A boundary inside the column: static points on the axis side and
-      // moving ones beyond.
-      if (first_moving == 0 || first_moving == nx)
-        continue;
-      xs.push_back(first_moving * dx); // edge between static and moving
-      ys.push_back(lattice_points[j * nx][1]);
-    }
-    RuptureLine line;
-    line.rows = xs.size();
-    if (xs.size() < 3)
-      return line;
-    // Least squares x = a + s y (Eigen's Householder QR of the design
-    // matrix [1, y_k]); rows at one height only fit no line.
-    Eigen::MatrixXd A(xs.size(), 2);
-    Eigen::VectorXd b(xs.size());
-    for (unsigned int k = 0; k < xs.size(); ++k)
-      A(k, 0) = 1., A(k, 1) = ys[k], b(k) = xs[k];
-    const auto qr = A.colPivHouseholderQr();
-    if (qr.rank() < 2)
-      return line;
-    const Eigen::Vector2d fit = qr.solve(b);
-    line.intercept            = fit(0);
-    line.slope                = fit(1);
-    if (!(line.slope < 0.))
-      return line; // not a line rising towards the axis
-    line.measurable = true;
-    line.angle_deg  = std::atan(-1. / line.slope) * 180. / numbers::PI;
-    return line;
+    return fit_rupture_line(row_heights(),
+                            output.rupture_samples_x,
+                            geometry.column_width / output.rupture_samples_x,
+                            [&](const unsigned int k) {
+                              return max_speed[k] >= output.rupture_threshold;
+                            });
+  }
+
+  template <int dim>
+  std::vector<typename ColumnMeasurements<dim>::RuptureTableEntry>
+  ColumnMeasurements<dim>::rupture_table() const
+  {
+    const auto                    &factors = output.rupture_threshold_factors;
+    const auto                     heights = row_heights();
+    std::vector<RuptureTableEntry> table;
+    for (unsigned int m = 0; m < factors.size(); ++m)
+      for (const double window : output.rupture_windows)
+      {
+        const double end = window > 0. ? window * (1. + 1e-12)
+                                       : std::numeric_limits<double>::max();
+        table.push_back(
+          {factors[m],
+           window,
+           fit_rupture_line(heights,
+                            output.rupture_samples_x,
+                            geometry.column_width / output.rupture_samples_x,
+                            [&](const unsigned int k) {
+                              return first_time[k * factors.size() + m] <= end;
+                            })});
+      }
+    return table;
   }
 
   template <int dim>
@@ -414,19 +426,22 @@ namespace slump::fem
     for (const auto &p : tracers)
       for (unsigned int d = 0; d < dim; ++d)
         s.push_back(p[d]);
+    s.insert(s.end(), first_time.begin(), first_time.end());
     return s;
   }
 
   template <int dim>
   void ColumnMeasurements<dim>::set_state(const std::vector<double> &s)
   {
-    AssertThrow(s.size() == max_speed.size() * (1 + dim),
+    const std::size_t n = max_speed.size();
+    AssertThrow(s.size() == n * (1 + dim) + first_time.size(),
                 ExcMessage("checkpoint: the lattice of the measurements "
                            "does not match the parameter file"));
-    std::copy(s.begin(), s.begin() + max_speed.size(), max_speed.begin());
+    std::copy(s.begin(), s.begin() + n, max_speed.begin());
     for (unsigned int k = 0; k < tracers.size(); ++k)
       for (unsigned int d = 0; d < dim; ++d)
-        tracers[k][d] = s[max_speed.size() + k * dim + d];
+        tracers[k][d] = s[n + k * dim + d];
+    std::copy(s.begin() + n * (1 + dim), s.end(), first_time.begin());
   }
 
   template class ColumnMeasurements<2>;

@@ -1,3 +1,5 @@
+#include <deal.II/base/utilities.h>
+
 #include <slump/common/checks.h>
 #include <slump/common/errors.h>
 #include <slump/fem/column_parameters.h>
@@ -219,6 +221,23 @@ namespace slump::fem
       "surface (doc/column.md, the rupture angle against the detection "
       "time).");
     prm.declare_entry(
+      "Rupture threshold factors",
+      "0.3, 1, 3",
+      Patterns::List(Patterns::Double(0.), 1),
+      "The rupture angle's sensitivity to what it is measured with: the "
+      "lattice also keeps, per point, the first time its speed reached each "
+      "of these multiples of the rupture threshold, and summary.json gives "
+      "the rupture angle for every pair of threshold and detection window "
+      "(keys rupture_angle_deg_thr<factor>_win<window>, window 'run' for the "
+      "whole run; null where no line is measurable). The main measure "
+      "(rupture_angle_deg) stays the one of 'Rupture threshold' and "
+      "'Rupture detection time'.");
+    prm.declare_entry("Rupture detection windows",
+                      "0.1, 0.25, 0.5, 0",
+                      Patterns::List(Patterns::Double(0.), 1),
+                      "The detection windows of that table: simulated times "
+                      "from the release (0: the whole run).");
+    prm.declare_entry(
       "Corner margin",
       "0.4",
       Patterns::Double(0.),
@@ -241,6 +260,14 @@ namespace slump::fem
     rupture_threshold      = prm.get_double("Rupture threshold");
     corner_margin          = prm.get_double("Corner margin");
     rupture_detection_time = prm.get_double("Rupture detection time");
+    rupture_threshold_factors.clear();
+    for (const auto &v :
+         Utilities::split_string_list(prm.get("Rupture threshold factors")))
+      rupture_threshold_factors.push_back(Utilities::string_to_double(v));
+    rupture_windows.clear();
+    for (const auto &v :
+         Utilities::split_string_list(prm.get("Rupture detection windows")))
+      rupture_windows.push_back(Utilities::string_to_double(v));
     prm.leave_subsection();
   }
 } // namespace slump::fem

@@ -10,3 +10,10 @@ target_link_libraries(test_anderson_acceleration slump_fem GTest::gtest_main)
 slump_setup_target(test_anderson_acceleration)
 gtest_discover_tests(test_anderson_acceleration TEST_PREFIX fem.
   DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+
+# The rupture-line measure on prescribed fields with a known edge (unit).
+add_executable(test_rupture_line ${CMAKE_CURRENT_SOURCE_DIR}/test_rupture_line.cc)
+target_link_libraries(test_rupture_line slump_fem GTest::gtest_main)
+slump_setup_target(test_rupture_line)
+gtest_discover_tests(test_rupture_line TEST_PREFIX fem.
+  DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)

@@ -115,7 +115,10 @@ namespace slump::fem
     double runout = 0., base_front = 0., height = 0., area = 0.;
     double granular_speed = 0.;
     // The final ones.
-    RuptureLine       line;
+    RuptureLine line;
+    /// The rupture angle for each threshold and detection window.
+    std::vector<typename ColumnMeasurements<dim>::RuptureTableEntry>
+                      rupture_table;
     CornerDeformation corner;
     double            finest_cell = 0.;
   };

@@ -38,21 +38,13 @@
 #include <slump/fem/column_parameters.h>
 #include <slump/fem/level_set.h>
 #include <slump/fem/navier_stokes.h>
+#include <slump/fem/rupture_line.h>
 
 #include <optional>
 #include <vector>
 
 namespace slump::fem
 {
-  struct RuptureLine
-  {
-    bool         measurable = false;
-    double       angle_deg  = 0.;
-    double       intercept  = 0.; // x of the line at y = 0
-    double       slope      = 0.; // dx/dy
-    unsigned int rows       = 0;  // lattice rows with a boundary
-  };
-
   struct CornerDeformation
   {
     bool         measurable   = false;
@@ -94,7 +86,21 @@ namespace slump::fem
     /// (collective; call once per step, t at the end of the step).
     void update(double t, double dt);
 
+    /// The rupture line of {max speed >= rupture threshold} (over the
+    /// detection time).
     RuptureLine rupture_line() const;
+
+    /// One entry of the rupture angle's sensitivity table.
+    struct RuptureTableEntry
+    {
+      double      threshold_factor; // of the rupture threshold
+      double      window;           // detection window (0: the whole run)
+      RuptureLine line;
+    };
+    /// The rupture line of {first time the speed reached factor x threshold
+    /// <= window} for every pair of Output/Rupture threshold factors and
+    /// Output/Rupture detection windows (rank 0's copy is everyone's).
+    std::vector<RuptureTableEntry> rupture_table() const;
     /// Deformation of the tracers above the rupture line, farther than
     /// @p margin from it and than @p surface_margin from the initial free
     /// faces.
@@ -105,7 +111,7 @@ namespace slump::fem
     /// Lattice (x, y, max speed, moved?) and tracers (x0, y0, x, y), rank 0.
     void write_moving_region(const std::string &file_name) const;
 
-    /// State for checkpoints: max speeds then tracer coordinates.
+    /// State for checkpoints: max speeds, tracer coordinates, first times.
     std::vector<double> state() const;
     void                set_state(const std::vector<double> &s);
 
@@ -126,6 +132,9 @@ namespace slump::fem
     velocities(const std::vector<dealii::Point<dim>> &points,
                std::vector<double>                   *phi) const;
 
+    /// The heights of the lattice rows.
+    std::vector<double> row_heights() const;
+
     /// Last zero of phi along the boundary x_d = 0 in direction 1 - d.
     double last_zero_on_axis(unsigned int along) const;
 
@@ -138,6 +147,10 @@ namespace slump::fem
 
     std::vector<dealii::Point<dim>> lattice_points;
     std::vector<double>             max_speed;
+    /// first_time[k * n_factors + m]: the first time the speed at lattice
+    /// point k reached rupture_threshold_factors[m] x the threshold (inf:
+    /// never).
+    std::vector<double>             first_time;
     std::vector<dealii::Point<dim>> tracers;
   };
 } // namespace slump::fem

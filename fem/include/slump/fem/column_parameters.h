@@ -15,6 +15,7 @@
 
 
 #include <string>
+#include <vector>
 
 namespace slump::fem
 {
@@ -61,6 +62,10 @@ namespace slump::fem
     double       rupture_threshold      = 0.01; // in sqrt(g R0)
     double       corner_margin          = 0.4;  // in H0
     double       rupture_detection_time = 0.;   // 0: the whole run
+    /// The rupture angle's sensitivity table: thresholds (factors of
+    /// rupture_threshold) and detection windows (0: the whole run).
+    std::vector<double> rupture_threshold_factors = {0.3, 1., 3.};
+    std::vector<double> rupture_windows           = {0.1, 0.25, 0.5, 0.};
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void        parse_parameters(dealii::ParameterHandler &prm);
