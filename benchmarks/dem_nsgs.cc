@@ -16,10 +16,13 @@
 // machine's noise hits all of them alike; the load average is printed.
 //
 //   benchmark_dem_nsgs [N_DISKS] [SETTLE_TIME_S] [MEASURED_STEPS] [PACKING]
+//                      [STRIPS]
 //
 // With PACKING (a file name), the settled packing is read from that
 // checkpoint if it exists, and written to it otherwise, so that repeated
-// measurements skip the settling. Built with the project (target
+// measurements skip the settling (a packing settled with other STRIPS is
+// a different one: the strips set the sweep order). STRIPS: the solver's
+// Solver/Strips (default: its default). Built with the project (target
 // benchmark_dem_nsgs), not run by ctest.
 
 #include <slump/dem/nsgs.h>
@@ -166,18 +169,18 @@ namespace
   }
 
   // A problem of two far-apart pairs of disks, one pair in each of the
-  // blocks 0 and 1: its two-thread sweep is the synchronisation alone. The
-  // two pairs and the three idle slots lie in cache lines of their own
-  // (slots 0-1, 6-7 and 10, 12, 14; the others unused), as in a simulation.
+  // interiors of two strips: its two-thread sweep is the synchronisation
+  // alone. The two pairs and the four idle slots lie in cache lines of
+  // their own (slots 0-1, 6-7 and 10, 12, 14, 16; the others unused), as in
+  // a simulation.
   void synchronisation_problem(ContactSet &c, SlotVelocities &v)
   {
-    v.assign(16, BodySlot{0., 0., 0., 0.});
+    v.assign(18, BodySlot{0., 0., 0., 0.});
     for (const unsigned b : {0u, 1u, 6u, 7u})
       v[b].inv_mass = 1.;
-    v[1].vy                     = -1.;
-    v[7].vy                     = -1.;
-    const std::uint32_t idle[3] = {10, 12, 14};
-    c.clear(true, idle);
+    v[1].vy = -1.;
+    v[7].vy = -1.;
+    c.clear(true, SweepTasks{2}, {10, 12, 14, 16});
     const BodyLever lever{0.5, 0.};
     for (unsigned block = 0; block < 2; ++block)
     {
@@ -200,27 +203,50 @@ namespace
     }
   }
 
-  // The blocks of a problem: contacts of blocks 0 and 1 (swept at once on
-  // two threads) and of the interface (after them), and the speed-up two
-  // threads would give if the synchronisation cost nothing.
+  // The tasks of a problem: contacts of the interiors of the strips, of
+  // the interfaces and of the remainder; and the speed-up two threads would
+  // give if the synchronisation cost nothing and each phase split evenly
+  // but for its largest task.
   std::string describe_blocks(const ContactSet &c)
   {
-    unsigned n[3] = {0, 0, 0};
+    const SweepTasks     &tasks = c.tasks;
+    std::vector<unsigned> n(tasks.size(), 0);
     for (const ContactSegment &s : c.segments)
       n[s.block] += s.end - s.begin;
+    double   two = 0.;
+    unsigned in_phase[SweepTasks::n_phases], largest = 0, smallest = ~0u;
+    for (unsigned p = 0; p < SweepTasks::n_phases; ++p)
+    {
+      unsigned sum = 0, most = 0;
+      for (unsigned t = tasks.phase_begin(p); t < tasks.phase_begin(p + 1); ++t)
+      {
+        sum += n[t];
+        most = std::max(most, n[t]);
+        if (p == 0)
+        {
+          largest  = std::max(largest, n[t]);
+          smallest = std::min(smallest, n[t]);
+        }
+      }
+      in_phase[p] = sum;
+      two += std::max(0.5 * sum, double(most));
+    }
     const double total = c.size();
-    char         text[256];
-    std::snprintf(
-      text,
-      sizeof(text),
-      "blocks %u | %u contacts (imbalance %.1f %%), interface "
-      "%u (%.1f %%): at most %.2fx on two threads",
-      n[0],
-      n[1],
-      100. * (double(std::max(n[0], n[1])) / (0.5 * (n[0] + n[1])) - 1.),
-      n[2],
-      100. * n[2] / total,
-      total / (std::max(n[0], n[1]) + n[2]));
+    char         text[320];
+    std::snprintf(text,
+                  sizeof(text),
+                  "%u strips: interiors %u contacts (%u to %u per strip), "
+                  "interfaces %u + %u (%.1f %%), remainder %u: at most "
+                  "%.2fx on two threads",
+                  tasks.strips,
+                  in_phase[0],
+                  smallest,
+                  largest,
+                  in_phase[1],
+                  in_phase[2],
+                  100. * (in_phase[1] + in_phase[2]) / total,
+                  in_phase[3],
+                  total / two);
     return text;
   }
 } // namespace
@@ -232,6 +258,7 @@ main(int argc, char **argv)
   const double      settle  = argc > 2 ? std::atof(argv[2]) : 1.5;
   const unsigned    steps   = argc > 3 ? std::atoi(argv[3]) : 300;
   const std::string packing = argc > 4 ? argv[4] : "";
+  const unsigned    strips  = argc > 5 ? std::atoi(argv[5]) : 0;
 
   std::vector<Variant> variants;
   std::string          kernels;
@@ -261,6 +288,8 @@ main(int argc, char **argv)
   p.law.normal_law  = NormalLaw::restitution;
   p.law.restitution = 0.1;
   p.law.friction = p.law.wall_friction = 0.5;
+  if (strips > 0) // else the default
+    p.solver.strips = strips;
   Simulation sim(make_rain_box(box, placement), p);
 
   const auto start = Clock::now();
@@ -380,24 +409,42 @@ main(int argc, char **argv)
   }
   std::printf("  (%s)\n", load_average().c_str());
 
-  // The two partitions of the disks into blocks (a rough-list rebuild
-  // each), on the fastest kernel: blocks, the rebuild's detection time, and
-  // the loop on two threads.
+  // The partitions of the disks into strips (a rough-list rebuild each):
+  // the spatial one into 2, 4, 8 and 16 strips and METIS's into the default
+  // number, their tasks, the rebuild's detection time, and the loop on one
+  // and two threads for every kernel.
   {
-    const Kernel fastest = available_kernels().front();
+    const unsigned default_strips = SolverParameters().strips;
     std::printf("\nPartitions of the settled packing (a rebuild each; the "
-                "loop as above, %s kernel, best of 3 rounds):\n",
-                kernel_name(fastest).c_str());
+                "loop as above, best of 3 rounds):\n");
     struct Case
     {
-      const char    *name;
-      Partition      partition;
-      ContactSet     problem;
-      SlotVelocities slots;
-      double         rebuild_ms = 0., best[2] = {1e30, 1e30};
+      std::string         name;
+      Partition           partition;
+      unsigned            strips;
+      ContactSet          problem;
+      SlotVelocities      slots;
+      double              rebuild_ms = 0.;
+      std::vector<double> best;
     };
-    std::vector<Case> cases = {{"spatial", Partition::spatial, {}, {}},
-                               {"metis", Partition::metis, {}, {}}};
+    std::vector<Case> cases;
+    for (const unsigned k : {2u, 4u, 8u, 16u})
+      cases.push_back({"spatial " + std::to_string(k),
+                       Partition::spatial,
+                       k,
+                       {},
+                       {},
+                       0.,
+                       {}});
+    cases.push_back({"metis " + std::to_string(default_strips),
+                     Partition::metis,
+                     default_strips,
+                     {},
+                     {},
+                     0.,
+                     {}});
+    for (Case &c : cases)
+      c.best.assign(variants.size(), 1e30);
     // A step without and with a rebuild, 20 of each, interleaved: the
     // rebuild's cost is the difference of the minima.
     double plain_ms = 1e30;
@@ -405,7 +452,9 @@ main(int argc, char **argv)
       for (Case &c : cases)
       {
         sim.parameters().solver.partition = c.partition;
-        sim.parameters().solver.kernel    = fastest;
+        sim.parameters().solver.strips    = c.strips;
+        sim.parameters().solver.kernel    = available_kernels().front();
+        sim.step(); // rebuilds the list for this case's strips
         for (const bool rebuild : {false, true})
         {
           if (rebuild)
@@ -424,26 +473,32 @@ main(int argc, char **argv)
       }
     for (unsigned round = 0; round < 3; ++round)
       for (Case &c : cases)
-        for (const unsigned t : {1u, 2u})
+        for (std::size_t k = 0; k < variants.size(); ++k)
         {
           ThreadStatistics ts;
-          c.best[t - 1] = std::min(
-            c.best[t - 1],
-            long_solve(c.problem, c.slots, {fastest, t}, sweeps, ts));
+          c.best[k]
+            = std::min(c.best[k],
+                       long_solve(c.problem, c.slots, variants[k], sweeps, ts));
         }
     for (const Case &c : cases)
-      std::printf("  %-8s %s; a rebuild costs %.2f ms (detection of a "
-                  "step with one, best of 20, %.2f ms, without %.2f); "
-                  "%.1f us/sweep on 1 thread, %.1f on 2 (%.2fx)\n",
-                  c.name,
+    {
+      std::printf("  %-10s %s; a rebuild costs %.2f ms (detection of a "
+                  "step with one, best of 20, %.2f ms, without %.2f)\n",
+                  c.name.c_str(),
                   describe_blocks(c.problem).c_str(),
                   c.rebuild_ms - plain_ms,
                   c.rebuild_ms,
-                  plain_ms,
-                  1e6 * c.best[0],
-                  1e6 * c.best[1],
-                  c.best[0] / c.best[1]);
+                  plain_ms);
+      for (std::size_t k = 0; k + 1 < variants.size(); k += 2)
+        std::printf("    %-7s %.1f us/sweep on 1 thread, %.1f on 2 (%.2fx)\n",
+                    kernel_name(variants[k].kernel).c_str(),
+                    1e6 * c.best[k],
+                    1e6 * c.best[k + 1],
+                    c.best[k] / c.best[k + 1]);
+    }
+    std::printf("  (%s)\n", load_average().c_str());
     sim.parameters().solver.partition = Partition::spatial;
+    sim.parameters().solver.strips    = p.solver.strips;
   }
 
   // The synchronisation alone.
@@ -459,9 +514,10 @@ main(int argc, char **argv)
       t2
         = std::min(t2, long_solve(c, v, {Kernel::scalar, 2}, 200000, t, false));
     }
-    std::printf("\nSynchronisation: a sweep of one contact per block takes "
-                "%.2f us on 1 thread and %.2f us on 2 (two synchronisations "
-                "per sweep; no back-off to one thread): %.2f us per sweep of "
+    std::printf("\nSynchronisation: a sweep of one contact in each of two "
+                "strips takes %.2f us on 1 thread and %.2f us on 2 (two "
+                "claims, the end of the sweep and its close; no back-off to "
+                "one thread): %.2f us per sweep of "
                 "two threads, %.1f %% of "
                 "a scalar sweep of the settled problem on 1 thread\n",
                 1e6 * t1,

@@ -14,6 +14,7 @@ add_library(slump_dem
   source/nsgs.cc
   source/nsgs_kernels.cc
   source/nsgs_scalar.cc
+  source/nsgs_team.cc
   source/preparation_store.cc
   source/rain_box.cc
   source/run_parameters.cc

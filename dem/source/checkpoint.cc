@@ -87,8 +87,8 @@ namespace slump::dem
     w.put(g.inv_wtt);
     w.put(g.slot_of);
     w.put(g.segments);
-    for (unsigned k = 0; k < 3; ++k)
-      w.put(g.n_colours[k]);
+    w.put(g.tasks.strips);
+    w.put(g.n_colours);
     w.put(stats);
     record.set_bytes("simulation", w.bytes);
   }
@@ -164,10 +164,10 @@ namespace slump::dem
     r.get(g.inv_wtt);
     r.get(g.slot_of);
     r.get(g.segments);
-    g.renew_identity();         // a list of its own: the next step's contacts
-    contact_set = ContactSet(); // are assembled anew
-    for (unsigned k = 0; k < 3; ++k)
-      g.n_colours[k] = r.get<unsigned>();
+    g.renew_identity(); // a list of its own: the next step's contacts
+    contact_set    = ContactSet(); // are assembled anew
+    g.tasks.strips = r.get<unsigned>();
+    r.get(g.n_colours);
     stats = r.get<RunStatistics>();
     if (r.pos != bytes.size())
       throw slump::BadInput("checkpoint '" + file_name
@@ -188,7 +188,10 @@ namespace slump::dem
     for (std::size_t p = 0; ok && p < np; ++p)
       ok = g.a[p] < n && g.b[p] < (g.wall[p] ? sys.walls.size() : n);
     for (const auto &seg : g.segments)
-      ok = ok && seg.begin <= seg.end && seg.end <= np && seg.block < 3;
+      ok = ok && seg.begin <= seg.end && seg.end <= np
+           && seg.block < g.tasks.size();
+    ok = ok && g.tasks.strips >= 2 && g.tasks.strips <= 64
+         && (g.n_colours.empty() || g.n_colours.size() == g.tasks.size());
     for (const auto s : g.slot_of)
       ok = ok && s < n;
     if (!ok)

@@ -590,6 +590,7 @@ namespace slump::dem
             {"Solver/Check interval", double(p.solver.check_interval)},
             {"Solver/Relaxation", p.solver.relaxation},
             {"Solver/Partition", double(int(p.solver.partition))},
+            {"Solver/Strips", double(p.solver.strips)},
             {"Column/Rest criterion", c.rest_criterion},
             {"Column/Minimum preparation time", c.min_preparation_time},
             {"Column/Maximum preparation time", c.max_preparation_time},

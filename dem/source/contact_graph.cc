@@ -195,7 +195,7 @@ namespace slump::dem
     if (partition == Partition::metis)
     {
       // The graph of the close disk pairs; a disk weighs its close pairs
-      // (walls included), so balanced weights are balanced blocks.
+      // (walls included), so balanced weights are balanced strips.
       std::vector<idx_t> xadj(n + 1, 0), adjncy, vwgt(n, 1), part(n, 0);
       for (std::size_t p = 0; p < np; ++p)
         if (new_close[p])
@@ -218,7 +218,7 @@ namespace slump::dem
           adjncy[fill[new_a[p]]++] = idx_t(new_b[p]);
           adjncy[fill[new_b[p]]++] = idx_t(new_a[p]);
         }
-      idx_t nv = idx_t(n), ncon = 1, nparts = 2, cut = 0;
+      idx_t nv = idx_t(n), ncon = 1, nparts = idx_t(tasks.strips), cut = 0;
       idx_t options[METIS_NOPTIONS];
       METIS_SetDefaultOptions(options);
       options[METIS_OPTION_SEED] = 1; // deterministic
@@ -243,8 +243,8 @@ namespace slump::dem
       return;
     }
     // The spatial split: across the longer side of the packing, at the
-    // median of the close pairs' midpoints (of the disks' centres if there
-    // is no close pair).
+    // quantiles of the close pairs' midpoints (of the disks' centres if
+    // there is no close pair), so that each strip holds as many.
     const auto [x0, x1] = std::minmax_element(disks.x.begin(), disks.x.end());
     const auto [y0, y1] = std::minmax_element(disks.y.begin(), disks.y.end());
     const std::vector<double> &c = *x1 - *x0 >= *y1 - *y0 ? disks.x : disks.y;
@@ -256,10 +256,54 @@ namespace slump::dem
                                   : 0.5 * (c[new_a[p]] + c[new_b[p]]));
     if (mid.empty())
       mid = c;
-    std::nth_element(mid.begin(), mid.begin() + mid.size() / 2, mid.end());
-    const double cut = mid[mid.size() / 2];
-    for (std::size_t k = 0; k < n; ++k)
-      side[k] = c[k] < cut ? 0 : 1;
+    std::sort(mid.begin(), mid.end());
+    const unsigned      k = tasks.strips;
+    std::vector<double> cut(k - 1);
+    for (unsigned s = 1; s < k; ++s)
+      cut[s - 1] = mid[std::size_t(s) * mid.size() / k];
+    for (std::size_t d = 0; d < n; ++d)
+      side[d] = std::uint8_t(std::upper_bound(cut.begin(), cut.end(), c[d])
+                             - cut.begin());
+  }
+
+  // Greedy colouring, one phase of the sweep at a time (the tasks of a
+  // phase share no disk, those of two phases are swept one after the
+  // other): the first colour free at both disks. Walls do not constrain it
+  // (each wall contact gets its own velocity slot). More than 64 colours
+  // cannot occur for disks of bounded size ratio; were it to, the last
+  // colour would simply hold dependent updates, which a sequential sweep
+  // handles correctly.
+  void ContactGraph::colour(const std::vector<std::uint8_t> &side,
+                            std::vector<std::uint8_t>       &block,
+                            std::vector<std::uint8_t>       &colour) const
+  {
+    const std::size_t n = side.size(), np = new_a.size();
+    block.resize(np);
+    colour.resize(np);
+    for (std::size_t p = 0; p < np; ++p)
+      block[p]
+        = std::uint8_t(new_wall[p] ? tasks.interior(side[new_a[p]])
+                                   : tasks.of(side[new_a[p]], side[new_b[p]]));
+    std::vector<std::uint64_t> used(n, 0);
+    for (unsigned phase = 0; phase < SweepTasks::n_phases; ++phase)
+    {
+      std::fill(used.begin(), used.end(), 0);
+      const unsigned first = tasks.phase_begin(phase);
+      const unsigned end   = tasks.phase_begin(phase + 1);
+      for (std::size_t p = 0; p < np; ++p)
+      {
+        if (block[p] < first || block[p] >= end)
+          continue;
+        std::uint64_t mask = used[new_a[p]];
+        if (!new_wall[p])
+          mask |= used[new_b[p]];
+        const int c = ~mask ? __builtin_ctzll(~mask) : 63;
+        colour[p]   = std::uint8_t(c);
+        used[new_a[p]] |= std::uint64_t(1) << c;
+        if (!new_wall[p])
+          used[new_b[p]] |= std::uint64_t(1) << c;
+      }
+    }
   }
 
   void ContactGraph::rebuild(const Disks             &disks,
@@ -268,9 +312,14 @@ namespace slump::dem
                              const AdhesionRule      &adhesion_rule,
                              const bool               new_pair_cohesive,
                              const double             alert,
-                             const Partition          partition)
+                             const Partition          partition,
+                             const unsigned           strips)
   {
+    if (strips < 2 || strips > 64)
+      throw std::invalid_argument("contact graph: the strips must number "
+                                  "2 to 64");
     renew_identity();
+    tasks.strips = strips;
     find_pairs(disks, walls, rough, alert);
     const std::size_t n = disks.size(), np = new_a.size();
 
@@ -313,54 +362,31 @@ namespace slump::dem
       adh[p]               = adhesion_rule.force(disks.mass[k], m_other);
     }
 
-    // Blocks: the two sides of the partition.
+    // The strips of the partition, and the pairs' tasks and colours.
     std::vector<std::uint8_t> side;
     split(disks, partition, side);
-    // Slots: block 0 then block 1, each in the cell order of detection.
+    // Slots: strip 0, then strip 1 and so on, each in the cell order of
+    // detection.
     slot_of.resize(n);
     {
-      std::uint32_t next = 0;
-      for (std::uint8_t part = 0; part < 2; ++part)
-        for (std::size_t s = 0; s < n; ++s)
-          if (side[cell_disks[s]] == part)
-            slot_of[cell_disks[s]] = next++;
+      std::vector<std::uint32_t> first(strips + 1, 0);
+      for (std::size_t k = 0; k < n; ++k)
+        ++first[side[k] + 1];
+      for (unsigned s = 0; s < strips; ++s)
+        first[s + 1] += first[s];
+      for (std::size_t s = 0; s < n; ++s)
+        slot_of[cell_disks[s]] = first[side[cell_disks[s]]]++;
     }
-    std::vector<std::uint8_t> block(np), colour(np);
+    std::vector<std::uint8_t> block, colour_of;
+    colour(side, block, colour_of);
+    // Counting sort by (task, colour).
+    const unsigned             n_tasks = tasks.size();
+    std::vector<std::uint32_t> count(n_tasks * 64 + 1, 0);
     for (std::size_t p = 0; p < np; ++p)
-      block[p]
-        = new_wall[p] || side[new_a[p]] == side[new_b[p]] ? side[new_a[p]] : 2;
-    // Greedy colouring: the first colour free at both disks. Walls do not
-    // constrain it (each wall contact gets its own velocity slot). More
-    // than 64 colours cannot occur for disks of bounded size ratio; were it
-    // to, the last colour would simply hold dependent updates, which a
-    // sequential sweep handles correctly.
-    std::vector<std::uint64_t> used(n, 0);
-    for (int pass = 0; pass < 2; ++pass)
-    {
-      if (pass == 1)
-        std::fill(used.begin(), used.end(), 0);
-      for (std::size_t p = 0; p < np; ++p)
-      {
-        if ((block[p] == 2) != (pass == 1))
-          continue;
-        std::uint64_t mask = used[new_a[p]];
-        if (!new_wall[p])
-          mask |= used[new_b[p]];
-        const int c = ~mask ? __builtin_ctzll(~mask) : 63;
-        colour[p]   = std::uint8_t(c);
-        used[new_a[p]] |= std::uint64_t(1) << c;
-        if (!new_wall[p])
-          used[new_b[p]] |= std::uint64_t(1) << c;
-      }
-    }
-    // Counting sort by (block, colour).
-    std::vector<std::uint32_t> count(3 * 64 + 1, 0);
-    for (std::size_t p = 0; p < np; ++p)
-      ++count[block[p] * 64 + colour[p] + 1];
+      ++count[block[p] * 64 + colour_of[p] + 1];
     segments.clear();
-    for (unsigned k = 0; k < 3; ++k)
-      n_colours[k] = 0;
-    for (unsigned key = 0; key < 3 * 64; ++key)
+    n_colours.assign(n_tasks, 0);
+    for (unsigned key = 0; key < n_tasks * 64; ++key)
     {
       if (count[key + 1] > 0)
       {
@@ -379,7 +405,7 @@ namespace slump::dem
     adhesion.resize(np);
     for (std::size_t p = 0; p < np; ++p)
     {
-      const std::uint32_t q = count[block[p] * 64 + colour[p]]++;
+      const std::uint32_t q = count[block[p] * 64 + colour_of[p]]++;
       a[q]                  = new_a[p];
       b[q]                  = new_b[p];
       wall[q]               = new_wall[p];

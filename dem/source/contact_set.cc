@@ -1,12 +1,18 @@
 #include <slump/dem/contact_law.h>
 #include <slump/dem/contact_set.h>
 
+#include <stdexcept>
+
 namespace slump::dem
 {
-  void ContactSet::clear(const bool          cone,
-                         const std::uint32_t idle_slot[3],
-                         const std::uint64_t graph)
+  void ContactSet::clear(const bool                        cone,
+                         const SweepTasks                 &sweep_tasks,
+                         const std::vector<std::uint32_t> &idle_slot,
+                         const std::uint64_t               graph)
   {
+    if (idle_slot.size() != sweep_tasks.size())
+      throw std::invalid_argument("ContactSet::clear: one idle slot per task "
+                                  "needed");
     previous = graph != 0 && graph == graph_id ? count : 0;
     graph_id = graph;
     count    = 0;
@@ -14,8 +20,8 @@ namespace slump::dem
     used_blocks  = 0;
     lanes_used   = 8;
     shifted_cone = cone;
-    for (unsigned b = 0; b < 3; ++b)
-      idle[b] = idle_slot[b];
+    tasks        = sweep_tasks;
+    idle         = idle_slot;
   }
 
   void ContactSet::begin_segment(const unsigned block, const unsigned colour)

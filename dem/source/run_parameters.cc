@@ -154,9 +154,10 @@ namespace slump::dem
       prm.declare_entry("Threads",
                         std::to_string(s.solver.threads),
                         Integer(1, 2),
-                        "1 or 2; with 2, the two halves of the packing are "
-                        "swept at once in the steps that have not converged "
-                        "at their first check (same result bit for bit).");
+                        "1 or 2; with 2, two threads share the tasks of each "
+                        "sweep (see Strips) in the steps that have not "
+                        "converged at their first check (same result bit for "
+                        "bit).");
       prm.declare_entry("Kernel",
                         "auto",
                         Selection("auto|avx512|avx2|scalar"),
@@ -169,14 +170,28 @@ namespace slump::dem
       prm.declare_entry("Partition",
                         "spatial",
                         Selection("spatial|metis"),
-                        "The split of the disks into the two blocks of the "
-                        "sweep (swept at once on two threads, the contacts "
-                        "across them after): spatial, across the longer side "
-                        "of the packing at the median of the close contacts, "
-                        "or metis, METIS's bisection of the contact graph "
-                        "(the smallest interface, at about 1 ms per rough-"
-                        "list rebuild). The split sets the order of the "
-                        "sweep, so the two give different realisations.");
+                        "The split of the disks into the strips of the sweep "
+                        "(see Strips): spatial, across the longer side of the "
+                        "packing at the quantiles of the close contacts, or "
+                        "metis, METIS's partition of the contact graph (the "
+                        "smallest cut, at about 1 ms per rough-list rebuild, "
+                        "but its parts come in no spatial order, so that "
+                        "more contacts fall to the remainder swept on one "
+                        "thread). The split sets the order of the sweep, so "
+                        "the two give different realisations.");
+      prm.declare_entry("Strips",
+                        std::to_string(s.solver.strips),
+                        Integer(2, 64),
+                        "The number of strips of equal work the disks are "
+                        "split into for the sweep. A sweep visits the "
+                        "interiors of the strips, then the interfaces between "
+                        "strips k and k + 1 for even k, then those for odd "
+                        "k; the tasks of each of these phases share no disk, "
+                        "and two threads claim them as they go, so the "
+                        "faster takes more. More strips balance the threads "
+                        "better and cost more synchronisation. The strips set "
+                        "the order of the sweep (not the thread count): "
+                        "different numbers give different realisations.");
       prm.declare_entry("Seed",
                         "1",
                         Integer(0),
@@ -385,6 +400,7 @@ namespace slump::dem
     s.solver.check_interval = prm.get_integer("Check interval");
     s.solver.relaxation     = prm.get_double("Relaxation");
     s.solver.threads        = prm.get_integer("Threads");
+    s.solver.strips         = prm.get_integer("Strips");
     s.solver.kernel         = kernel_from_name(prm.get("Kernel"));
     s.solver.partition
       = prm.get("Partition") == "metis" ? Partition::metis : Partition::spatial;

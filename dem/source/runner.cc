@@ -225,13 +225,15 @@ namespace slump::dem
           kernel_name(resolve_kernel(sim.parameters().solver.kernel)));
     s.set("nsgs_threads",
           static_cast<unsigned long>(sim.parameters().solver.threads));
+    s.set("nsgs_strips",
+          static_cast<unsigned long>(sim.parameters().solver.strips));
     if (sim.parameters().solver.threads > 1)
     {
       const ThreadStatistics t = sim.thread_statistics();
       s.set("nsgs_thread_shared_sweeps",
             static_cast<unsigned long>(t.shared_sweeps));
       s.set("nsgs_thread_second_share",
-            t.shared_sweeps ? double(t.worker_blocks) / t.shared_sweeps : 0.);
+            t.shared_tasks ? double(t.worker_tasks) / t.shared_tasks : 0.);
       s.set("nsgs_thread_wait_per_sweep_s",
             t.timed_sweeps ? t.wait_time / t.timed_sweeps : 0.);
       s.set("nsgs_thread_pauses", static_cast<unsigned long>(t.backoffs));

@@ -105,7 +105,8 @@ namespace slump::dem
                           adhesion_rule(),
                           !prm.law.cohesion_existing_only,
                           prm.alert_distance * rmax,
-                          prm.solver.partition);
+                          prm.solver.partition,
+                          prm.solver.strips);
     rebuild_needed      = false;
     steps_since_rebuild = 0;
     x_rebuild           = sys.disks.x;
@@ -146,13 +147,14 @@ namespace slump::dem
         && current_time + 0.5 * h >= prm.law.cohesion_start_time)
       switch_cohesion_on();
 
-    // Rough list: every rough_interval steps, after a change of the system
-    // or of the distances, or when a disk moved far enough since the last
-    // rebuild for an unlisted pair to come within the alert distance.
+    // Rough list: every rough_interval steps, after a change of the system,
+    // of the distances or of the strips, or when a disk moved far enough since
+    // the last rebuild for an unlisted pair to come within the alert distance.
     const double alert = prm.alert_distance * rmax;
     const double rough = prm.rough_distance * rmax;
     if (rebuild_needed || steps_since_rebuild >= prm.rough_interval
         || alert != rebuild_alert || rough != rebuild_rough
+        || contact_graph.tasks.strips != prm.solver.strips
         || 4. * max_move2 > (rough - alert) * (rough - alert)
         || x_rebuild.size() != sys.disks.size())
     {
@@ -162,7 +164,8 @@ namespace slump::dem
                             adhesion_rule(),
                             cohesion_on && !prm.law.cohesion_existing_only,
                             alert,
-                            prm.solver.partition);
+                            prm.solver.partition,
+                            prm.solver.strips);
       rebuild_needed      = false;
       steps_since_rebuild = 0;
       x_rebuild           = sys.disks.x;
@@ -222,15 +225,17 @@ namespace slump::dem
     const BondRule    bonds = bond_rule();
 
     auto &g = contact_graph;
-    // The disks' slots, then the three idle slots of the packed blocks
-    // (contact_set.h), each alone in its 64-byte cache line (slots n + 2,
-    // n + 4, n + 6 of 32 bytes from a 32-byte aligned start; n, n + 1,
-    // n + 3, n + 5 and n + 7 unused), then one per wall contact.
-    const std::uint32_t idle[3]
-      = {std::uint32_t(n + 2), std::uint32_t(n + 4), std::uint32_t(n + 6)};
-    contact_set.clear(shifted, idle, g.identity);
-    slots.assign(n + 8, BodySlot{0., 0., 0., 0.});
-    slot_levers.assign(n + 8, BodyLever{0., 0.});
+    // The disks' slots, then the idle slots of the packed blocks, one per
+    // task of the sweep (contact_set.h), each alone in its 64-byte cache
+    // line (slots n + 2, n + 4, ... of 32 bytes from a 32-byte aligned
+    // start; n, n + 1, n + 3, ... unused), then one per wall contact.
+    const unsigned n_tasks = g.tasks.size();
+    idle_slots.resize(n_tasks);
+    for (unsigned t = 0; t < n_tasks; ++t)
+      idle_slots[t] = std::uint32_t(n + 2 + 2 * t);
+    contact_set.clear(shifted, g.tasks, idle_slots, g.identity);
+    slots.assign(n + 2 * n_tasks + 2, BodySlot{0., 0., 0., 0.});
+    slot_levers.assign(n + 2 * n_tasks + 2, BodyLever{0., 0.});
     for (std::size_t k = 0; k < n; ++k)
     {
       slots[g.slot_of[k]]

@@ -351,20 +351,117 @@ TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
       }
     }
   }
-  // Blocks 0 and 1 share no disk.
-  std::set<unsigned> block0, block1;
-  for (const auto &seg : g.segments)
-    for (unsigned k = seg.begin; k < seg.end; ++k)
+}
+
+// The tasks of the sweep (sweep_tasks.h), for 2 to 16 strips and both
+// partitions: the segments cover every pair of the rough list exactly once,
+// in task order; the tasks of one phase share no disk (so that two threads
+// may sweep them at once); a disk-disk pair across two strips is in their
+// interface (or the remainder), a wall pair in its disk's interior; the
+// strips of the spatial split are balanced (the close pairs at quantiles:
+// the interiors of 500 disks differ by far less than a factor 2); and
+// without strips narrower than a pair the remainder is empty.
+TEST(DemDetection, StripTasksCoverEveryPairOnceAndPhasesShareNoDisk)
+{
+  Rng               rng(7);
+  RainBoxParameters p;
+  p.n_disks          = 500;
+  p.width            = 0.06;
+  System       s     = make_rain_box(p, rng);
+  const double rough = 0.3 * s.disks.max_radius();
+  for (const Partition partition : {Partition::spatial, Partition::metis})
+    for (const unsigned strips : {2u, 3u, 8u, 16u})
     {
-      auto &set = seg.block == 0 ? block0 : block1;
-      if (seg.block == 2)
-        continue;
-      set.insert(g.a[k]);
-      if (!g.wall[k])
-        set.insert(g.b[k]);
+      const std::string what
+        = std::string(partition == Partition::metis ? "metis, " : "spatial, ")
+          + std::to_string(strips) + " strips";
+      ContactGraph g;
+      g.rebuild(s.disks,
+                s.walls,
+                rough,
+                AdhesionRule{},
+                false,
+                rough,
+                partition,
+                strips);
+      const SweepTasks &tasks = g.tasks;
+      ASSERT_EQ(tasks.strips, strips) << what;
+      ASSERT_GT(g.size(), 200u);
+      // Every pair exactly once, tasks in order.
+      unsigned next = 0, task = 0;
+      for (const auto &seg : g.segments)
+      {
+        EXPECT_EQ(seg.begin, next) << what;
+        EXPECT_GE(seg.block, task) << what;
+        EXPECT_LT(seg.block, tasks.size()) << what;
+        next = seg.end;
+        task = seg.block;
+      }
+      EXPECT_EQ(next, g.size()) << what;
+      // The task of each pair, and the task of each disk in each phase.
+      std::vector<unsigned> task_of(g.size(), 0);
+      for (const auto &seg : g.segments)
+        for (unsigned k = seg.begin; k < seg.end; ++k)
+          task_of[k] = seg.block;
+      std::vector<unsigned> interior_of(s.disks.size(), ~0u);
+      unsigned              in_phase[SweepTasks::n_phases] = {0, 0, 0, 0};
+      for (unsigned phase = 0; phase < SweepTasks::n_phases; ++phase)
+      {
+        std::vector<unsigned> owner(s.disks.size(), ~0u);
+        std::size_t           shared = 0;
+        for (unsigned k = 0; k < g.size(); ++k)
+        {
+          const unsigned t = task_of[k];
+          if (t < tasks.phase_begin(phase) || t >= tasks.phase_begin(phase + 1))
+            continue;
+          ++in_phase[phase];
+          for (const unsigned d : {g.a[k], g.b[k]})
+          {
+            if (d == g.b[k] && g.wall[k])
+              continue;
+            shared += owner[d] != ~0u && owner[d] != t;
+            owner[d] = t;
+            if (phase == 0)
+              interior_of[d] = t;
+          }
+        }
+        EXPECT_EQ(shared, 0u)
+          << what << ": tasks of phase " << phase << " share a disk";
+      }
+      // Pairs outside the interiors join disks of two strips.
+      for (unsigned k = 0; k < g.size(); ++k)
+      {
+        const unsigned sa = interior_of[g.a[k]];
+        if (g.wall[k])
+        {
+          if (sa != ~0u)
+          {
+            EXPECT_EQ(task_of[k], tasks.interior(sa)) << what;
+          }
+          continue;
+        }
+        const unsigned sb = interior_of[g.b[k]];
+        if (sa != ~0u && sb != ~0u)
+        {
+          EXPECT_EQ(task_of[k], tasks.of(sa, sb)) << what;
+        }
+      }
+      if (partition == Partition::spatial)
+      {
+        std::vector<unsigned> n(strips, 0);
+        for (unsigned k = 0; k < g.size(); ++k)
+          if (task_of[k] < strips)
+            ++n[task_of[k]];
+        const auto [few, many] = std::minmax_element(n.begin(), n.end());
+        EXPECT_GT(*few, 0u) << what;
+        EXPECT_LT(*many, 2 * *few) << what;
+        if (strips <= 3)
+        {
+          EXPECT_EQ(in_phase[3], 0u) << what << ": pairs in the remainder";
+        }
+        EXPECT_GT(in_phase[1], 0u) << what;
+      }
     }
-  for (unsigned k : block0)
-    EXPECT_EQ(block1.count(k), 0u);
 }
 
 // Warm start across a rebuild: the impulses of surviving pairs are kept.

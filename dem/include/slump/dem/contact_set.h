@@ -3,30 +3,31 @@
 // The contacts of one time step as the NSGS kernels read them, written once
 // per step by the assembly (Simulation::assemble).
 //
-// The contacts are stored in the order of the contact graph (block, then
-// colour), eight at a time in blocks of eight lanes (PackedBlock, 896 bytes):
-// every field a kernel reads for its eight contacts side by side, so that a
-// kernel needs a single pointer and every field is one aligned load at a
-// fixed displacement (one 512-bit load for AVX-512, two 256-bit ones for
-// AVX2, eight scalar ones for the scalar kernel: the same layout for every
-// kernel). Each colour segment is padded to whole blocks with idle lanes
-// (both bodies the block's idle slot, at rest with zero inverse mass, every
-// constant zero but 1/W = 1: the local solve returns r = 0 and leaves the
-// slot unchanged), so no kernel has a scalar tail. The contacts of a colour
-// share no body, so the lanes of a block never collide; the overflow
+// The contacts are stored in the order of the contact graph (task of the
+// sweep, sweep_tasks.h, then colour), eight at a time in blocks of eight lanes
+// (PackedBlock, 896 bytes): every field a kernel reads for its eight contacts
+// side by side, so that a kernel needs a single pointer and every field is one
+// aligned load at a fixed displacement (one 512-bit load for AVX-512, two
+// 256-bit ones for AVX2, eight scalar ones for the scalar kernel: the same
+// layout for every kernel). Each colour segment is padded to whole blocks with
+// idle lanes (both bodies the block's idle slot, at rest with zero inverse
+// mass, every constant zero but 1/W = 1: the local solve returns r = 0 and
+// leaves the slot unchanged), so no kernel has a scalar tail. The contacts of a
+// colour share no body, so the lanes of a block never collide; the overflow
 // colour (63), which may hold dependent contacts, gets one contact per
 // block.
 //
 // The bodies are reached through 32-byte slots (BodySlot): one aligned
 // 256-bit load and store per body in the vector kernels. A disk is the
-// slot the contact graph gives it; then come the three idle slots (one per
-// block of the sweep, so that two threads never write the same one; each
-// in a 64-byte cache line of its own, since the vector kernels store the
-// idle lanes too: two idle slots in one line made the two threads' padded
+// slot the contact graph gives it; then come the idle slots (one per task
+// of the sweep, so that two threads never write the same one; each in a
+// 64-byte cache line of its own, since the vector kernels store the idle
+// lanes too: two idle slots in one line made the two threads' padded
 // blocks fight for it) and one slot per wall contact, so that no two
 // contacts share a wall slot.
 
 #include <slump/dem/contact_law.h>
+#include <slump/dem/sweep_tasks.h>
 
 #include <cstdint>
 #include <vector>
@@ -67,11 +68,11 @@ namespace slump::dem
     double        r_n[8], r_t[8]; // impulses, N s / m
   };
 
-  /// A colour of one block of the sweep: contacts [begin, end) in blocks
+  /// A colour of one task of the sweep: contacts [begin, end) in blocks
   /// [first_block, end_block).
   struct ContactSegment
   {
-    unsigned block, colour;
+    unsigned block, colour; // block: the task (sweep_tasks.h)
     unsigned begin, end;
     unsigned first_block, end_block;
   };
@@ -80,7 +81,8 @@ namespace slump::dem
   class ContactSet
   {
   public:
-    std::vector<ContactSegment> segments;
+    std::vector<ContactSegment> segments; // in task order
+    SweepTasks                  tasks;
     bool shifted_cone = false; // threshold mu (r_n + F_adh h)
 
     std::size_t size() const
@@ -108,19 +110,21 @@ namespace slump::dem
       return used_blocks;
     }
 
-    /// Start a new step: no contacts; the idle lanes of block b of the
-    /// sweep will point at body slot idle_slot[b]. graph: the identity of
+    /// Start a new step: no contacts, in the tasks of `tasks`; the idle
+    /// lanes of task t will point at body slot idle_slot[t] (one per task,
+    /// each alone in its cache line). graph: the identity of
     /// the contact graph the step's contacts come from
     /// (ContactGraph::identity; 0: none). Until the step's contacts depart
     /// from the last step's, pushed in the same order from the same graph,
     /// each contact is already in its lane with its constants and its
     /// impulses (the warm start): push_back then writes only what changes
     /// from one step to the next (normal, offset, cohesion, mu).
-    void clear(bool                shifted_cone,
-               const std::uint32_t idle_slot[3],
-               std::uint64_t       graph = 0);
+    void clear(bool                              shifted_cone,
+               const SweepTasks                 &tasks,
+               const std::vector<std::uint32_t> &idle_slot,
+               std::uint64_t                     graph = 0);
 
-    /// Open the segment of one colour of one block; the contacts pushed
+    /// Open the segment of one colour of one task; the contacts pushed
     /// until end_segment() belong to it.
     void begin_segment(unsigned block, unsigned colour);
     void end_segment();
@@ -207,10 +211,10 @@ namespace slump::dem
     // Per contact: the index in the graph and 8 x block + lane; the first
     // count are the step's (the rest, the last step's, may be reused).
     std::vector<std::uint32_t> pairs, lane_of;
-    std::size_t                count      = 0;
-    std::size_t                previous   = 0; // of the last step, reusable
-    std::uint64_t              graph_id   = 0;
-    std::uint32_t              idle[3]    = {0, 0, 0};
+    std::size_t                count    = 0;
+    std::size_t                previous = 0; // of the last step, reusable
+    std::uint64_t              graph_id = 0;
+    std::vector<std::uint32_t> idle;           // per task
     unsigned                   lanes_used = 8; // in the last block
   };
 

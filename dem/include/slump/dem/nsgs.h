@@ -41,11 +41,13 @@
 #include <slump/dem/contact_graph.h>
 #include <slump/dem/contact_set.h>
 #include <slump/dem/nsgs_kernels.h>
+#include <slump/dem/nsgs_team.h>
 #include <slump/dem/rng.h>
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace slump::dem
 {
@@ -63,8 +65,10 @@ namespace slump::dem
     // Go back to one thread for a while when the second one does not pay
     // (NsgsSolver::solve); false only to measure two threads regardless.
     bool thread_backoff = true;
-    // How the disks are split into the two blocks (contact_graph.h).
+    // How the disks are split into strips (contact_graph.h), and how many
+    // (2 to 64; sweep_tasks.h).
     Partition partition = Partition::spatial;
+    unsigned  strips    = 8;
 
     /// Throws std::invalid_argument naming the first bad entry (a kernel
     /// this processor or build lacks included).
@@ -87,9 +91,10 @@ namespace slump::dem
   struct ThreadStatistics
   {
     std::uint64_t shared_sweeps = 0;  // sweeps with the second thread asked
-    std::uint64_t worker_blocks = 0;  // blocks 1 swept by the second thread
-    double        wait_time     = 0.; // s the caller waited for block 1
-    double        own_time      = 0.; // s the caller swept its block 0
+    std::uint64_t shared_tasks  = 0;  // the tasks of those sweeps
+    std::uint64_t worker_tasks  = 0;  // tasks swept by the second thread
+    double        wait_time     = 0.; // s the caller waited for it
+    double        own_time      = 0.; // s the caller swept its own tasks
     std::uint64_t timed_sweeps  = 0;  // the shared sweeps of the two times
                                       // (the first of each start left out)
     std::uint64_t backoffs = 0;       // pauses on one thread
@@ -121,9 +126,15 @@ namespace slump::dem
     ThreadStatistics thread_statistics() const;
 
   private:
-    struct Workers;
-    std::unique_ptr<Workers> workers;
-    ThreadStatistics         counters;
+    /// The step's colour orders (drawn from rng) and its plan of tasks.
+    void plan_tasks(ContactSet &contacts, Rng &rng);
+
+    std::unique_ptr<SweepTeam> team; // the second thread, once needed
+    ThreadStatistics           counters;
+    // The plan of the step's sweeps and what it points to.
+    SweepPlan             plan;
+    std::vector<unsigned> order, order_first, list;
+    std::vector<TaskSums> sums;
     // Dense sweeps left on one thread after two were found not to pay, and
     // the length of the next such pause.
     unsigned skip = 0, backoff = 256;

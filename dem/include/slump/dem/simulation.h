@@ -185,7 +185,7 @@ namespace slump::dem
                                          const std::vector<double> &extra = {}) const;
     std::vector<double> read_checkpoint(const std::string &file_name);
 
-    static constexpr std::uint32_t checkpoint_version = 3;
+    static constexpr std::uint32_t checkpoint_version = 4;
     static constexpr const char   *checkpoint_magic   = "SLUMPDEM";
 
     /// F_adh of a pair under the law's Bond number and normalisation (the
@@ -198,14 +198,15 @@ namespace slump::dem
     void     assemble();
     void     update();
 
-    System                 sys;
-    SimulationParameters   prm;
-    Rng                    rng;
-    ContactGraph           contact_graph;
-    ContactSet             contact_set;
-    SlotVelocities         slots;
-    std::vector<BodyLever> slot_levers; // beside slots
-    NsgsSolver             solver;
+    System                     sys;
+    SimulationParameters       prm;
+    Rng                        rng;
+    ContactGraph               contact_graph;
+    ContactSet                 contact_set;
+    SlotVelocities             slots;
+    std::vector<BodyLever>     slot_levers; // beside slots
+    std::vector<std::uint32_t> idle_slots;  // one per task of the sweep
+    NsgsSolver                 solver;
 
     double              current_time        = 0.;
     std::uint64_t       n_steps             = 0;
