@@ -357,7 +357,8 @@ TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
 // partitions: the segments cover every pair of the rough list exactly once,
 // in task order; the tasks of one phase share no disk (so that two threads
 // may sweep them at once); a disk-disk pair across two strips is in their
-// interface (or the remainder), a wall pair in its disk's interior; the
+// interface (or the remainder), which touches both strips, a wall pair in
+// its disk's interior; the
 // strips of the spatial split are balanced (the close pairs at quantiles:
 // the interiors of 500 disks differ by far less than a factor 2); and
 // without strips narrower than a pair the remainder is empty.
@@ -444,6 +445,11 @@ TEST(DemDetection, StripTasksCoverEveryPairOnceAndPhasesShareNoDisk)
         if (sa != ~0u && sb != ~0u)
         {
           EXPECT_EQ(task_of[k], tasks.of(sa, sb)) << what;
+          // The strips a task touches (its dependencies between threads).
+          unsigned first = 0, last = 0;
+          tasks.strips_of(task_of[k], first, last);
+          EXPECT_TRUE(first <= std::min(sa, sb) && std::max(sa, sb) <= last)
+            << what;
         }
       }
       if (partition == Partition::spatial)
