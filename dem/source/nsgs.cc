@@ -94,7 +94,7 @@ namespace slump::dem
     // that sweeps nothing by then has no core, and counts as missing).
     struct ShareWindow
     {
-      unsigned started_sweeps = 0, started_blocks = 0;
+      unsigned started_sweeps = 0, started_with_tasks = 0;
       double   own = 0., waited = 0.;   // s, over the window's sweeps
       double   tasks = 0., theirs = 0.; // of the window's sweeps
       unsigned window = 0, missed = 0;
@@ -102,7 +102,7 @@ namespace slump::dem
       /// The second thread starts (a new step, after a pause, a wake-up).
       void restart()
       {
-        started_sweeps = started_blocks = 0;
+        started_sweeps = started_with_tasks = 0;
       }
       /// One shared sweep of n tasks: the caller swept its tasks in own_s
       /// and waited waited_s; the second thread swept `second` tasks.
@@ -112,8 +112,8 @@ namespace slump::dem
                   const unsigned second)
       {
         ++started_sweeps;
-        started_blocks += second > 0;
-        if (started_blocks <= 4 && started_sweeps <= 256)
+        started_with_tasks += second > 0;
+        if (started_with_tasks <= 4 && started_sweeps <= 256)
           return;
         own += own_s;
         waited += waited_s;
@@ -205,7 +205,6 @@ namespace slump::dem
     // left out).
     list.clear();
     plan        = SweepPlan();
-    plan.list   = nullptr;
     unsigned np = 0;
     for (unsigned phase = 0; phase < SweepTasks::n_phases; ++phase)
     {

@@ -302,15 +302,22 @@ TEST(DemRainBox, RoughFloorOfGluedGrains)
   EXPECT_LT(right, p.width + p.floor_extension + p.max_diameter);
 }
 
-// The rough list equals the brute-force list of pairs within the rough
-// distance, and no colour of a block holds two pairs sharing a disk.
-TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
+// 500 disks rained into a box 6 cm wide (seed 7), not settled.
+System
+rain_box_500()
 {
   Rng               rng(7);
   RainBoxParameters p;
   p.n_disks = 500;
   p.width   = 0.06;
-  System s  = make_rain_box(p, rng);
+  return make_rain_box(p, rng);
+}
+
+// The rough list equals the brute-force list of pairs within the rough
+// distance, and no colour of a task holds two pairs sharing a disk.
+TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
+{
+  System s = rain_box_500();
   // Squeeze the lattice so that many pairs are close.
   for (auto &y : s.disks.y)
     y *= 0.93;
@@ -358,17 +365,12 @@ TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
 // in task order; the tasks of one phase share no disk (so that two threads
 // may sweep them at once); a disk-disk pair across two strips is in their
 // interface (or the remainder), which touches both strips, a wall pair in
-// its disk's interior; the
-// strips of the spatial split are balanced (the close pairs at quantiles:
-// the interiors of 500 disks differ by far less than a factor 2); and
-// without strips narrower than a pair the remainder is empty.
+// its disk's interior; the strips of the spatial split are balanced (the close
+// pairs at quantiles: the interiors of 500 disks differ by far less than a
+// factor 2); and without strips narrower than a pair the remainder is empty.
 TEST(DemDetection, StripTasksCoverEveryPairOnceAndPhasesShareNoDisk)
 {
-  Rng               rng(7);
-  RainBoxParameters p;
-  p.n_disks          = 500;
-  p.width            = 0.06;
-  System       s     = make_rain_box(p, rng);
+  System       s     = rain_box_500();
   const double rough = 0.3 * s.disks.max_radius();
   for (const Partition partition : {Partition::spatial, Partition::metis})
     for (const unsigned strips : {2u, 3u, 8u, 16u})
@@ -529,9 +531,12 @@ TEST(DemRng, ReproducibleStream)
 // same impulses, velocities and Quad residual as the scalar kernel on one
 // thread, bit for bit: they instantiate one local solve and one sweep, the
 // kernels are compiled without fused multiply-adds, the Quad sums are
-// reduced in one fixed order, and the blocks of the sweep are the same on
-// one and two threads. Any difference (a lane, an index, an idle lane, a
-// store, a contraction) fails the exact comparison.
+// reduced in one fixed order, and on two threads every task of the sweep
+// (8 strips' interiors and interfaces) is swept once, after the tasks it
+// shares a strip with that come before it, whichever thread claims it,
+// its Quad sums added in task order. Any difference (a lane, an index, an
+// idle lane, a store, a contraction, a task swept early) fails the exact
+// comparison.
 TEST(DemNsgs, EveryKernelAndThreadCountGivesTheScalarBits)
 {
   Rng               rng(3);
@@ -563,6 +568,9 @@ TEST(DemNsgs, EveryKernelAndThreadCountGivesTheScalarBits)
     fixed.relaxation = relaxation;
     fixed.threads    = threads;
     fixed.kernel     = kernel;
+    // Two threads throughout (no pause on one thread on a busy machine),
+    // so that the second thread sweeps tasks wherever it gets a core.
+    fixed.thread_backoff = false;
     Rng                   order(5);
     const SolveStatistics s = solver.solve(c, v, fixed, order);
     return std::make_tuple(c, v, s);

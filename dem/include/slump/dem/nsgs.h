@@ -8,24 +8,24 @@
 // (signorini_coulomb, contact_law.h) and adds the impulse change back to the
 // two bodies, so that the velocities always equal v_free + M^-1 H r.
 //
-// The contacts come packed in the order of the contact graph (block, then
+// The contacts come packed in the order of the contact graph (task, then
 // colour; contact_set.h) and are swept by one of the kernels of
-// nsgs_kernels.h (scalar, AVX2, AVX-512: the same bits). A sweep visits
-// block 0, block 1 and the interface block; inside each block the colours
-// are visited in an order drawn at random (seeded) once per time step, not
-// per sweep (a re-shuffle every sweep costs cache misses and brings
-// nothing: the updates inside a colour commute).
+// nsgs_kernels.h (scalar, AVX2, AVX-512: the same bits). A sweep visits the
+// tasks of sweep_tasks.h phase by phase (the interiors of the strips, the
+// even interfaces, the odd ones, the remainder); inside each task the
+// colours are visited in an order drawn at random (seeded) once per time
+// step, not per sweep (a re-shuffle every sweep costs cache misses and
+// brings nothing: the updates inside a colour commute).
 //
-// Two threads: blocks 0 and 1 share no disk, so a second thread sweeps
-// block 1 while the caller sweeps block 0, and the caller sweeps the
-// interface after both (two synchronisations per sweep). The second thread
-// joins a step after its first convergence check (a settled packing
-// converges there and never wakes it); when it has not started its block by
-// the time the caller is done with block 0 (the other core busy), the
-// caller sweeps block 1 itself, and when the caller keeps waiting for it
-// (more threads than free cores) the solver goes back to one thread for a
-// while (solve()). Either way every block is swept once, in the same order:
-// the result is the same bit for bit on 1 and 2 threads.
+// Two threads (nsgs_team.h): the caller and a second thread claim the tasks
+// as they go, each task after those it shares a strip with that come
+// before it. The second thread joins a step after its first convergence
+// check (a settled packing converges there and never wakes it); when the
+// caller keeps waiting for it, or it sweeps nothing (more threads than free
+// cores), the solver goes back to one thread for a while (solve()). Either
+// way every task is swept once per sweep, after every task it may share a
+// body with that comes before it: the result is the same bit for bit on 1
+// and 2 threads.
 //
 // Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
 // first_check sweeps and then every check_interval sweeps (a check sweep
@@ -116,7 +116,7 @@ namespace slump::dem
     static void apply_impulses(const ContactSet &contacts, SlotVelocities &v);
 
     /// Sweep until the Quad criterion holds or max_sweeps. The colour
-    /// order of each block is drawn from rng.
+    /// order of each task is drawn from rng.
     SolveStatistics solve(ContactSet             &contacts,
                           SlotVelocities         &v,
                           const SolverParameters &parameters,
