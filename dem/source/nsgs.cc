@@ -239,10 +239,10 @@ namespace slump::dem
     plan.slots = v.data();
     plan.omega = p.relaxation;
 
-    const Kernel kernel = resolve_kernel(p.kernel);
-    const bool   relax  = p.relaxation != 1.;
-    plan.plain          = sweep_function(kernel, false, relax);
-    plan.checks         = sweep_function(kernel, true, relax);
+    const Kernel  kernel = resolve_kernel(p.kernel);
+    const bool    relax  = p.relaxation != 1.;
+    SweepFunction plain  = sweep_function(kernel, false, relax);
+    SweepFunction checks = sweep_function(kernel, true, relax);
 
     // Two threads need a phase of two tasks or more.
     bool parallel = false;
@@ -264,24 +264,19 @@ namespace slump::dem
     const double tol = p.tolerance;
     result.converged = false;
     bool shared      = false; // the second thread joined this step
-    bool begun       = false; // the team has this solve's plan
-    bool pending     = false; // tasks of the last shared sweep may run
     for (unsigned sweep = 1; sweep <= p.max_sweeps; ++sweep)
     {
       const bool check
         = sweep == p.max_sweeps
           || (sweep >= p.first_check
               && (sweep - p.first_check) % p.check_interval == 0);
+      plan.sweep = check ? checks : plain;
       if (check)
         std::fill(sums.begin(), sums.end(), TaskSums());
       if (shared)
       {
-        if (!begun)
-          team->begin(plan);
-        begun                       = true;
-        pending                     = !check;
         const auto               t0 = Clock::now();
-        const SweepTeam::Outcome o  = team->sweep(check);
+        const SweepTeam::Outcome o  = team->sweep(plan);
         const double             own
           = std::chrono::duration<double>(Clock::now() - t0).count() - o.waited;
         if (o.woke)
@@ -291,12 +286,7 @@ namespace slump::dem
         share.record(own, o.waited, plan.n_listed(), o.worker_tasks);
       }
       else
-      {
-        if (pending) // the last shared sweep's tasks done first
-          team->finish();
-        pending = false;
-        sweep_alone(plan, check);
-      }
+        sweep_alone(plan);
       if (share.full())
       {
         // Two threads did not pay over the window (ShareWindow): the
@@ -358,8 +348,6 @@ namespace slump::dem
         shared = two_threads && skip == 0;
       dense = true;
     }
-    if (begun)
-      team->end(); // every task done, the plan free
     share.close(counters);
     last_step_dense = dense;
     result.updates  = std::uint64_t(result.sweeps) * c.size();

@@ -23,73 +23,58 @@ namespace slump::dem
 #endif
     }
 
-    // The claim word: the sweep's generation (32 bits), whether it is a
-    // check sweep (1), the phase (7; `closed` once the solve ended), and
-    // its tasks not yet claimed, list[front, back) (12 bits each).
-    constexpr unsigned closed = 0x7f;
+    // The claim word: the sweep's generation (32 bits; 0: no sweep open),
+    // the phase (8), and its tasks not yet claimed, list[front, back)
+    // (12 bits each).
     struct Claim
     {
       std::uint32_t generation;
-      bool          check;
       unsigned      phase, front, back;
     };
     std::uint64_t pack(const Claim &c)
     {
       return (std::uint64_t(c.generation) << 32)
-             | (std::uint64_t(c.check) << 31) | (std::uint64_t(c.phase) << 24)
-             | (std::uint64_t(c.front) << 12) | std::uint64_t(c.back);
+             | (std::uint64_t(c.phase) << 24) | (std::uint64_t(c.front) << 12)
+             | std::uint64_t(c.back);
     }
     Claim unpack(const std::uint64_t w)
     {
       return {std::uint32_t(w >> 32),
-              bool((w >> 31) & 1u),
-              unsigned(w >> 24) & 0x7fu,
+              unsigned(w >> 24) & 0xffu,
               unsigned(w >> 12) & 0xfffu,
               unsigned(w) & 0xfffu};
     }
-    // Generations compare modulo 2^32 (they stay within a few of each
-    // other).
-    bool reached(const std::uint32_t have, const std::uint32_t need)
-    {
-      return std::int32_t(have - need) >= 0;
-    }
 
-    // The last generation in which a task was swept, in a line of its own.
-    struct alignas(64) Finished
+    // What one thread publishes: the tasks it has done in a generation,
+    // (generation << 32) | count, and the generation whose sweep it is in
+    // (0: none), in a cache line of its own.
+    struct alignas(64) Progress
     {
-      std::atomic<std::uint32_t> generation{0};
-    };
-
-    // A task that must be done before another: the one at list index
-    // `index`, in the same sweep or the last one.
-    struct Dependency
-    {
-      unsigned index;
-      bool     same_sweep;
+      std::atomic<std::uint64_t> done{0};
+      std::atomic<std::uint32_t> inside{0};
     };
   } // namespace
 
-  void sweep_task(const SweepPlan &p, const unsigned t, const bool check)
+  void sweep_task(const SweepPlan &p, const unsigned t)
   {
-    PackedBlock        *blocks = p.contacts->blocks();
-    QuadSums           &q      = p.sums[t].sums;
-    const SweepFunction f      = check ? p.checks : p.plain;
+    PackedBlock *blocks = p.contacts->blocks();
+    QuadSums    &q      = p.sums[t].sums;
     for (unsigned k = p.order_first[t]; k < p.order_first[t + 1]; ++k)
     {
       const ContactSegment &seg = p.contacts->segments[p.order[k]];
-      f(blocks + seg.first_block,
-        blocks + seg.end_block,
-        p.slots,
-        p.omega,
-        p.contacts->shifted_cone,
-        q);
+      p.sweep(blocks + seg.first_block,
+              blocks + seg.end_block,
+              p.slots,
+              p.omega,
+              p.contacts->shifted_cone,
+              q);
     }
   }
 
-  void sweep_alone(const SweepPlan &p, const bool check)
+  void sweep_alone(const SweepPlan &p)
   {
     for (unsigned i = 0; i < p.n_listed(); ++i)
-      sweep_task(p, p.list[i], check);
+      sweep_task(p, p.list[i]);
   }
 
   // The second thread. Between two sweeps it spins (the gap is a check, a
@@ -101,30 +86,26 @@ namespace slump::dem
   // does not burn a core once the packing has settled; while it spins it
   // yields every few microseconds to any other thread waiting for the core.
   //
-  // The plan of a solve is written by the caller before its first sweep
-  // opens, and read by the second thread only between its entry into a
-  // sweep (inside = generation, then the claim word found open) and its
-  // exit (inside = 0); at the end of the solve the caller closes the claim
-  // word and waits for the exit before it writes the next plan.
+  // The plan of a sweep is written by the caller before it opens the sweep
+  // (the claim word), and read by the second thread only between its entry
+  // into the sweep (inside = generation, then the claim word found open)
+  // and its exit (inside = 0); the caller closes the claim word after the
+  // last task and waits for the exit before it writes the next plan.
   struct SweepTeam::Worker
   {
     std::atomic<std::uint64_t> claim{0};
-    alignas(64) std::atomic<std::uint32_t> inside{0};
-    std::atomic<std::uint64_t> swept{0}; // tasks swept by this thread
+    Progress                   progress[2]; // 0: the caller, 1: this thread
     alignas(64) std::atomic<std::uint32_t> generation{0};
     std::atomic<bool> sleeping{false}, stop{false}, nudged{false};
     // Set when two threads were found not to pay: the thread then sleeps
     // at once instead of spinning, so that it leaves the core to whatever
     // took it.
-    std::atomic<bool>       resting{false};
-    std::uint64_t           reported = 0; // swept at the last Outcome
-    SweepPlan               plan;
-    std::vector<Finished>   finished;   // per list index
-    std::vector<Dependency> depends;    // of list index i:
-    std::vector<unsigned>   depends_on; // [depends_on[i], depends_on[i + 1])
-    std::mutex              mutex;
-    std::condition_variable wake;
-    std::thread             thread;
+    std::atomic<bool>          resting{false};
+    std::atomic<std::uint64_t> swept{0}; // tasks swept by this thread
+    SweepPlan                  plan;
+    std::mutex                 mutex;
+    std::condition_variable    wake;
+    std::thread                thread;
 
     static constexpr std::chrono::microseconds spin_budget{2000};
 
@@ -143,37 +124,26 @@ namespace slump::dem
       thread.join();
     }
 
-    /// The dependencies of every listed task (see nsgs_team.h).
-    void find_dependencies()
+    /// Tasks of generation g done by thread `other`.
+    std::uint32_t done_by(const unsigned other, const std::uint32_t g) const
     {
-      const SweepTasks &tasks = plan.contacts->tasks;
-      const unsigned    n     = plan.n_listed();
-      depends.clear();
-      depends_on.assign(n + 1, 0);
-      for (unsigned i = 0; i < n; ++i)
-      {
-        const unsigned t = plan.list[i], phase = tasks.phase(t);
-        for (unsigned j = 0; j < n; ++j)
-        {
-          const unsigned u = plan.list[j], other = tasks.phase(u);
-          if (i == j)
-            depends.push_back({j, false});
-          else if (other != phase && tasks.touch(t, u))
-            depends.push_back({j, other < phase});
-        }
-        depends_on[i + 1] = unsigned(depends.size());
-      }
+      const std::uint64_t w
+        = progress[other].done.load(std::memory_order_acquire);
+      return std::uint32_t(w >> 32) == g ? std::uint32_t(w) : 0u;
     }
 
-    /// Spin until the task at list index i has been swept in generation g.
-    void wait_for(const unsigned i, const std::uint32_t g, double &waited)
+    /// Wait until both threads together have done `need` tasks of
+    /// generation g (this one: mine); the time spent is added to waited.
+    void wait_done(const unsigned      me,
+                   const std::uint32_t g,
+                   const std::uint32_t mine,
+                   const std::uint32_t need,
+                   double             &waited)
     {
-      std::atomic<std::uint32_t> &f = finished[i].generation;
-      if (reached(f.load(std::memory_order_acquire), g))
+      if (mine + done_by(1 - me, g) >= need)
         return;
       const auto t0 = Clock::now();
-      for (unsigned spins = 0; !reached(f.load(std::memory_order_acquire), g);
-           ++spins)
+      for (unsigned spins = 0; mine + done_by(1 - me, g) < need; ++spins)
         if (spins < 4096)
           cpu_relax();
         else
@@ -183,17 +153,18 @@ namespace slump::dem
 
     /// Claim a task of generation g for thread me (0 from the front of the
     /// phase, 1 from the back), opening the next phase once the current
-    /// one is claimed; false when none is left.
+    /// one is done; false when no task is left.
     bool claim_task(const unsigned      me,
                     const std::uint32_t g,
-                    unsigned           &index,
-                    bool               &check)
+                    const std::uint32_t mine,
+                    unsigned           &task,
+                    double             &waited)
     {
       std::uint64_t w = claim.load(std::memory_order_acquire);
       for (;;)
       {
         const Claim c = unpack(w);
-        if (c.generation != g || c.phase == closed)
+        if (c.generation != g)
           return false;
         if (c.front < c.back)
         {
@@ -204,16 +175,15 @@ namespace slump::dem
             --next.back;
           if (claim.compare_exchange_weak(w, pack(next)))
           {
-            index = me == 0 ? c.front : c.back - 1;
-            check = c.check;
+            task = plan.list[me == 0 ? c.front : c.back - 1];
             return true;
           }
           continue; // w reloaded
         }
         if (c.phase + 1 >= plan.n_phases)
           return false;
+        wait_done(me, g, mine, plan.phase_first[c.phase + 1], waited);
         const Claim next{g,
-                         c.check,
                          c.phase + 1,
                          plan.phase_first[c.phase + 1],
                          plan.phase_first[c.phase + 2]};
@@ -223,21 +193,21 @@ namespace slump::dem
       }
     }
 
-    /// Claim and sweep tasks of generation g until none is left, each once
-    /// its dependencies are done; returns how many this thread swept.
-    unsigned take_part(const unsigned me, const std::uint32_t g, double &waited)
+    /// Claim and sweep tasks of generation g until none is left; returns
+    /// how many this thread swept.
+    std::uint32_t
+    take_part(const unsigned me, const std::uint32_t g, double &waited)
     {
-      unsigned n = 0, index = 0;
-      bool     check = false;
-      while (claim_task(me, g, index, check))
+      std::uint32_t mine = 0;
+      unsigned      task = 0;
+      while (claim_task(me, g, mine, task, waited))
       {
-        for (unsigned d = depends_on[index]; d < depends_on[index + 1]; ++d)
-          wait_for(depends[d].index, depends[d].same_sweep ? g : g - 1, waited);
-        sweep_task(plan, plan.list[index], check);
-        finished[index].generation.store(g, std::memory_order_release);
-        ++n;
+        sweep_task(plan, task);
+        ++mine;
+        progress[me].done.store((std::uint64_t(g) << 32) | mine,
+                                std::memory_order_release);
       }
-      return n;
+      return mine;
     }
 
     void loop()
@@ -252,15 +222,14 @@ namespace slump::dem
         // Enter the sweep (sequentially consistent with the caller's close
         // of the claim word and its load of inside: either this sees the
         // sweep closed or the caller waits for the exit).
-        inside.store(seen);
-        const Claim c = unpack(claim.load());
-        if (c.generation == seen && c.phase != closed)
+        progress[1].inside.store(seen);
+        if (unpack(claim.load()).generation == seen)
         {
           double waited = 0.;
           swept.fetch_add(take_part(1, seen, waited),
                           std::memory_order_relaxed);
         }
-        inside.store(0, std::memory_order_release);
+        progress[1].inside.store(0, std::memory_order_release);
       }
     }
 
@@ -326,29 +295,17 @@ namespace slump::dem
     w.wake.notify_one();
   }
 
-  void SweepTeam::begin(const SweepPlan &plan)
+  SweepTeam::Outcome SweepTeam::sweep(const SweepPlan &plan)
   {
-    // The second thread is outside any sweep (end()): the plan is free to
-    // write. Every task counts as swept in the current generation, so that
-    // the first sweep's tasks wait for nothing of an earlier one.
     Worker &w = *worker;
-    w.plan    = plan;
-    w.find_dependencies();
-    const std::uint32_t   g = w.generation.load(std::memory_order_relaxed);
-    std::vector<Finished> fresh(plan.n_listed());
-    w.finished.swap(fresh);
-    for (auto &f : w.finished)
-      f.generation.store(g, std::memory_order_relaxed);
-  }
-
-  SweepTeam::Outcome SweepTeam::sweep(const bool check)
-  {
-    Worker             &w = *worker;
-    Outcome             out;
-    const SweepPlan    &plan = w.plan;
-    const std::uint32_t g    = w.generation.load(std::memory_order_relaxed) + 1;
-    w.claim.store(
-      pack({g, check, 0, plan.phase_first[0], plan.phase_first[1]}));
+    Outcome out;
+    // The second thread is outside any sweep: the plan is free to write.
+    w.plan          = plan;
+    std::uint32_t g = w.generation.load(std::memory_order_relaxed) + 1;
+    if (g == 0)
+      g = 1; // 0 marks a closed claim word
+    w.progress[0].done.store(std::uint64_t(g) << 32, std::memory_order_relaxed);
+    w.claim.store(pack({g, 0, plan.phase_first[0], plan.phase_first[1]}));
     w.resting.store(false, std::memory_order_relaxed);
     // Sequentially consistent with the thread's store of sleeping and its
     // load of generation: either it sees the new generation or this sees it
@@ -362,36 +319,16 @@ namespace slump::dem
       w.wake.notify_one();
       out.woke = true;
     }
-    w.take_part(0, g, out.waited);
-    if (check)
-      out.waited += finish();
-    const std::uint64_t swept = w.swept.load(std::memory_order_relaxed);
-    out.worker_tasks          = unsigned(swept - w.reported);
-    w.reported                = swept;
-    return out;
-  }
-
-  double SweepTeam::finish()
-  {
-    Worker             &w      = *worker;
-    const std::uint32_t g      = w.generation.load(std::memory_order_relaxed);
-    double              waited = 0.;
-    for (unsigned i = 0; i < w.finished.size(); ++i)
-      w.wait_for(i, g, waited);
-    return waited;
-  }
-
-  void SweepTeam::end()
-  {
-    Worker &w = *worker;
-    finish();
+    const std::uint32_t mine = w.take_part(0, g, out.waited);
+    w.wait_done(0, g, mine, plan.n_listed(), out.waited);
+    out.worker_tasks = w.done_by(1, g);
     // Close the sweep and wait for the second thread to leave it.
-    const std::uint32_t g = w.generation.load(std::memory_order_relaxed);
-    w.claim.store(pack({g, false, closed, 0, 0}));
-    for (unsigned spins = 0; w.inside.load() != 0; ++spins)
+    w.claim.store(0);
+    for (unsigned spins = 0; w.progress[1].inside.load() == g; ++spins)
       if (spins < 4096)
         cpu_relax();
       else
         std::this_thread::yield();
+    return out;
   }
 } // namespace slump::dem

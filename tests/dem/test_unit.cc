@@ -364,8 +364,8 @@ TEST(DemDetection, RoughListMatchesBruteForceAndColouringIsProper)
 // partitions: the segments cover every pair of the rough list exactly once,
 // in task order; the tasks of one phase share no disk (so that two threads
 // may sweep them at once); a disk-disk pair across two strips is in their
-// interface (or the remainder), which touches both strips, a wall pair in
-// its disk's interior; the strips of the spatial split are balanced (the close
+// interface (or the remainder), a wall pair in its disk's interior; the
+// strips of the spatial split are balanced (the close
 // pairs at quantiles: the interiors of 500 disks differ by far less than a
 // factor 2); and without strips narrower than a pair the remainder is empty.
 TEST(DemDetection, StripTasksCoverEveryPairOnceAndPhasesShareNoDisk)
@@ -447,11 +447,6 @@ TEST(DemDetection, StripTasksCoverEveryPairOnceAndPhasesShareNoDisk)
         if (sa != ~0u && sb != ~0u)
         {
           EXPECT_EQ(task_of[k], tasks.of(sa, sb)) << what;
-          // The strips a task touches (its dependencies between threads).
-          unsigned first = 0, last = 0;
-          tasks.strips_of(task_of[k], first, last);
-          EXPECT_TRUE(first <= std::min(sa, sb) && std::max(sa, sb) <= last)
-            << what;
         }
       }
       if (partition == Partition::spatial)
@@ -532,11 +527,10 @@ TEST(DemRng, ReproducibleStream)
 // thread, bit for bit: they instantiate one local solve and one sweep, the
 // kernels are compiled without fused multiply-adds, the Quad sums are
 // reduced in one fixed order, and on two threads every task of the sweep
-// (8 strips' interiors and interfaces) is swept once, after the tasks it
-// shares a strip with that come before it, whichever thread claims it,
-// its Quad sums added in task order. Any difference (a lane, an index, an
-// idle lane, a store, a contraction, a task swept early) fails the exact
-// comparison.
+// (8 strips' interiors and interfaces) is swept once, in its phase,
+// whichever thread claims it, its Quad sums added in task order. Any difference
+// (a lane, an index, an idle lane, a store, a contraction, a task swept out of
+// its phase) fails the exact comparison.
 TEST(DemNsgs, EveryKernelAndThreadCountGivesTheScalarBits)
 {
   Rng               rng(3);

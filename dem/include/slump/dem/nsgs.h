@@ -18,14 +18,13 @@
 // brings nothing: the updates inside a colour commute).
 //
 // Two threads (nsgs_team.h): the caller and a second thread claim the tasks
-// as they go, each task after those it shares a strip with that come
-// before it. The second thread joins a step after its first convergence
+// of a phase as they go, and the next phase opens once both are done with
+// this one. The second thread joins a step after its first convergence
 // check (a settled packing converges there and never wakes it); when the
 // caller keeps waiting for it, or it sweeps nothing (more threads than free
 // cores), the solver goes back to one thread for a while (solve()). Either
-// way every task is swept once per sweep, after every task it may share a
-// body with that comes before it: the result is the same bit for bit on 1
-// and 2 threads.
+// way every task is swept once per sweep, in its phase: the result is the
+// same bit for bit on 1 and 2 threads.
 //
 // Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
 // first_check sweeps and then every check_interval sweeps (a check sweep

@@ -1,8 +1,7 @@
 #pragma once
 
-// The tasks of the NSGS sweeps of one solve (sweep_tasks.h) and their sweep
-// by one thread or by two: the caller and a second thread that spins
-// between the sweeps.
+// The tasks of one NSGS sweep (sweep_tasks.h) and their sweep by one thread
+// or by two: the caller and a second thread that spins between the sweeps.
 //
 // Two threads claim the tasks of a phase from one atomic word (the sweep's
 // generation, the phase, and the range of its tasks not yet claimed): the
@@ -10,20 +9,12 @@
 // that each keeps sweeping the same strips from one sweep to the next
 // (their contacts stay in its cache) while the split follows the speeds of
 // the two cores, which on a virtual machine differ by up to a factor 2 for
-// minutes. Once a phase is claimed the next one opens at once: there is no
-// barrier between the phases, nor between two sweeps. Instead each task
-// waits for the tasks it depends on, those that touch one of its strips
-// and come before it in the order of the sweep (in this sweep: the
-// interiors and even interfaces next to an interface; in the last sweep:
-// the interfaces and the task itself before an interior), each of which
-// publishes the last sweep it finished in a cache line of its own. Two
-// threads thus wait for each other only where their strips meet, and a
-// faster thread runs ahead into the next sweep.
-//
-// The tasks of one phase share no body, those that share one are swept in
-// the order of the sweep, and each adds its Quad sums to its own record,
-// combined in task order by the caller: the result is the same bit for bit
-// whichever thread sweeps which task, and on one thread.
+// minutes. When a phase has no task left to claim, a thread waits until
+// both have finished their tasks of it (each publishes its count of tasks
+// done in the sweep, in a cache line of its own) and opens the next phase.
+// The tasks of one phase share no body and each adds its Quad sums to its
+// own record, combined in task order by the caller: the result is the
+// same bit for bit whichever thread sweeps which task, and on one thread.
 
 #include <slump/dem/contact_set.h>
 #include <slump/dem/nsgs_kernels.h>
@@ -40,13 +31,13 @@ namespace slump::dem
     QuadSums sums;
   };
 
-  /// The sweeps of one solve: what their tasks need.
+  /// One sweep: what its tasks need.
   struct SweepPlan
   {
     ContactSet   *contacts = nullptr;
     BodySlot     *slots    = nullptr;
-    SweepFunction plain = nullptr, checks = nullptr; // without, with Quad
-    double        omega = 1.;
+    SweepFunction sweep    = nullptr;
+    double        omega    = 1.;
     // The segments of task t, in the step's colour order:
     // order[order_first[t] .. order_first[t + 1]).
     const unsigned *order = nullptr, *order_first = nullptr;
@@ -63,12 +54,11 @@ namespace slump::dem
     }
   };
 
-  /// Sweep task t of the plan (its colours in the step's order); check: a
-  /// check sweep (the Quad sums added to the task's record).
-  void sweep_task(const SweepPlan &plan, unsigned t, bool check);
+  /// Sweep task t of the plan (its colours in the step's order).
+  void sweep_task(const SweepPlan &plan, unsigned t);
 
   /// Sweep every task of the plan on this thread, in list order.
-  void sweep_alone(const SweepPlan &plan, bool check);
+  void sweep_alone(const SweepPlan &plan);
 
   /// The second thread and the sweeps shared with it.
   class SweepTeam
@@ -83,24 +73,11 @@ namespace slump::dem
     {
       bool     woke         = false; // the second thread was asleep
       double   waited       = 0.;    // s the caller waited for it
-      unsigned worker_tasks = 0;     // tasks it swept since the last one
+      unsigned worker_tasks = 0;     // tasks it swept
     };
 
-    /// A new solve: the plan holds until end().
-    void begin(const SweepPlan &plan);
-
-    /// One sweep on the two threads. Returns when the caller finds no task
-    /// left to claim, the second thread possibly still sweeping its last
-    /// ones; a check sweep returns when every task is done.
-    Outcome sweep(bool check);
-
-    /// Wait until every task of the last sweep is done (before the caller
-    /// sweeps alone); returns the time waited.
-    double finish();
-
-    /// The end of the solve: every task done, and the second thread out of
-    /// the plan.
-    void end();
+    /// Sweep the plan on the two threads; returns when every task is done.
+    Outcome sweep(const SweepPlan &plan);
 
     /// Wake a sleeping second thread ahead of the work (waking takes tens
     /// of microseconds), so that it spins when the first shared sweep

@@ -54,42 +54,6 @@ namespace slump::dem
       const unsigned low = a < b ? a : b, high = a < b ? b : a;
       return high == low + 1 ? interface(low) : remainder();
     }
-    /// The phase of task t.
-    unsigned phase(const unsigned t) const
-    {
-      unsigned p = 0;
-      while (t >= phase_begin(p + 1))
-        ++p;
-      return p;
-    }
-    /// The strips [first, last] that task t touches (all for the
-    /// remainder).
-    void strips_of(const unsigned t, unsigned &first, unsigned &last) const
-    {
-      if (t < strips)
-        first = last = t;
-      else if (t == remainder())
-      {
-        first = 0;
-        last  = strips - 1;
-      }
-      else
-      {
-        // interface(k) = strips + k / 2 (k even), strips + strips / 2 +
-        // k / 2 (k odd).
-        const unsigned i = t - strips;
-        first            = i < strips / 2 ? 2 * i : 2 * (i - strips / 2) + 1;
-        last             = first + 1;
-      }
-    }
-    /// Whether tasks t and u touch a common strip (they may share a body).
-    bool touch(const unsigned t, const unsigned u) const
-    {
-      unsigned a0, a1, b0, b1;
-      strips_of(t, a0, a1);
-      strips_of(u, b0, b1);
-      return a0 <= b1 && b0 <= a1;
-    }
     /// Phase p is the tasks [phase_begin(p), phase_begin(p + 1)).
     unsigned phase_begin(const unsigned p) const
     {
