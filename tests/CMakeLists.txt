@@ -6,6 +6,8 @@
 # tests/expect_failure.py.
 set(SLUMP_TEST_OUTPUT ${CMAKE_BINARY_DIR}/test_output)
 file(MAKE_DIRECTORY ${SLUMP_TEST_OUTPUT})
+# Helpers shared by the tests of every module (scratch_directory.h).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(common)
 if(TARGET slump_dem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)

@@ -10,11 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include "scratch_directory.h"
+
 #include <fstream>
 #include <sstream>
-
-namespace fs = std::filesystem;
 
 namespace
 {
@@ -162,10 +161,8 @@ TEST(Fingerprint, OfParameterHandlerAndDifferences)
 
 TEST(RunIO, TruncateCsvToTheRestartPoint)
 {
-  const auto dir = fs::temp_directory_path() / "slump_unit_truncate";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string path = (dir / "steps.csv").string();
+  const slump_test::ScratchDirectory scratch;
+  const std::string                  path = scratch.path("steps.csv");
   // Rows after step 2, then a row cut by a kill.
   std::ofstream(path) << "step,time\n1,0.1\n2,0.2\n3,0.3\n2,0.2\n4,0.";
   slump::truncate_csv(path, "step", 2.);

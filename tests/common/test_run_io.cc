@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_directory.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,13 +25,6 @@ namespace
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
-  }
-
-  std::string scratch(const std::string &name)
-  {
-    const auto dir = fs::temp_directory_path() / ("slump_unit_" + name);
-    fs::remove_all(dir);
-    return dir.string();
   }
 } // namespace
 
@@ -47,7 +42,8 @@ TEST(RunIO, SummaryJson)
             "{\n  \"case\": \"column \\\"A\\\"\",\n  \"stable\": "
             "false,\n  \"n_steps\": 43,\n  \"t_end\": 5,\n  "
             "\"rupture_angle_deg\": null,\n  \"bad\": null\n}\n");
-  const auto dir = scratch("json");
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir = scratch.path("json");
   slump::prepare_output_directory(dir);
   s.write(dir + "/summary.json");
   EXPECT_EQ(read(dir + "/summary.json"), s.to_json());
@@ -56,7 +52,8 @@ TEST(RunIO, SummaryJson)
 
 TEST(RunIO, CsvHeaderRowsAndAppend)
 {
-  const auto dir = scratch("csv");
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir = scratch.path("csv");
   slump::prepare_output_directory(dir + "/nested/deeper");
   const auto path = dir + "/nested/deeper/series.csv";
   {
@@ -73,7 +70,8 @@ TEST(RunIO, CsvHeaderRowsAndAppend)
 
 TEST(RunIO, OutputDirectoryErrors)
 {
-  const auto dir = scratch("file");
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir = scratch.path("file");
   slump::prepare_output_directory(dir);
   std::ofstream(dir + "/plain") << "x";
   EXPECT_THROW(slump::prepare_output_directory(dir + "/plain"),
@@ -83,7 +81,8 @@ TEST(RunIO, OutputDirectoryErrors)
 
 TEST(RunIO, ParameterFileErrorsNameFileLineAndEntry)
 {
-  const auto dir = scratch("prm");
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir = scratch.path("prm");
   slump::prepare_output_directory(dir);
   const auto file = dir + "/bad.prm";
   std::ofstream(file) << "# comment\nset Known = 1\nset Unknown = 2\n";
@@ -110,7 +109,8 @@ TEST(RunIO, EntriesSetInTheFileAreLocatedForLaterErrors)
 {
   // A value rejected after parsing (by parse_parameters or a solver) is
   // reported with the file and line of its `set`, through an include.
-  const auto dir = scratch("prm_locations");
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir = scratch.path("prm_locations");
   slump::prepare_output_directory(dir);
   std::ofstream(dir + "/base.prm")
     << "subsection Output\n  set Directory = out\nend\n";
@@ -174,8 +174,9 @@ TEST(RunIO, ScriptsRunWithoutAShell)
 {
   // A user's path with shell syntax in it reaches the program as one
   // argument: nothing is executed by a shell.
-  const auto        dir    = scratch("no_shell");
-  const std::string marker = dir + "/injected";
+  const slump_test::ScratchDirectory scratch;
+  const auto                         dir    = scratch.path("no_shell");
+  const std::string                  marker = dir + "/injected";
   slump::prepare_output_directory(dir);
   EXPECT_EQ(slump::run_without_shell({"/bin/echo", "out;touch " + marker}), 0);
   EXPECT_FALSE(fs::exists(marker));

@@ -8,6 +8,7 @@
 #include <slump/dem/rain_box.h>
 #include <slump/dem/simulation.h>
 
+#include "scratch_directory.h"
 #include "test_helpers.h"
 
 #include <cmath>
@@ -415,7 +416,9 @@ TEST(DemVerification, DeterministicAndThreadIndependent)
     EXPECT_TRUE(same_state(a, c)) << bond_model_name(model);
     EXPECT_GT(a.last_step().contacts, 100u);
     if (model == BondModel::force_threshold)
+    {
       EXPECT_GT(broken, 0u);
+    }
   }
 }
 
@@ -426,10 +429,11 @@ TEST(DemVerification, DeterministicAndThreadIndependent)
 // force-threshold bond drops its impulses in its lane as in the graph).
 TEST(DemVerification, ContactsReusedFromStepToStepAsAssembledAnew)
 {
+  const slump_test::ScratchDirectory scratch;
+  const auto                         file = scratch.path("every_step.bin");
   for (const auto model : {BondModel::range, BondModel::force_threshold})
   {
-    const auto p    = cohesive_parameters(model);
-    const auto file = std::string(::testing::TempDir()) + "dem_every_step.bin";
+    const auto p = cohesive_parameters(model);
     Simulation full(small_rain(3), p), restarted(small_rain(3), p);
     unsigned   broken = 0;
     for (int k = 0; k < 400; ++k)
@@ -444,7 +448,9 @@ TEST(DemVerification, ContactsReusedFromStepToStepAsAssembledAnew)
     }
     EXPECT_GT(full.last_step().contacts, 100u);
     if (model == BondModel::force_threshold)
+    {
       EXPECT_GT(broken, 0u);
+    }
   }
 }
 
@@ -453,8 +459,9 @@ TEST(DemVerification, ContactsReusedFromStepToStepAsAssembledAnew)
 // between, so the cohesion flags and the generator state are exercised).
 TEST(DemVerification, RestartReproducesTrajectory)
 {
-  const auto p    = cohesive_parameters();
-  const auto file = std::string(::testing::TempDir()) + "dem_restart.bin";
+  const auto                         p = cohesive_parameters();
+  const slump_test::ScratchDirectory scratch;
+  const auto                         file = scratch.path("restart.bin");
   Simulation full(small_rain(5), p), first(small_rain(5), p);
   for (int k = 0; k < 500; ++k)
     full.step();

@@ -30,6 +30,7 @@
 #include <set>
 
 #include "mpi_environment.h"
+#include "scratch_directory.h"
 
 using namespace dealii;
 using namespace slump::fem;
@@ -88,6 +89,17 @@ namespace
   {
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
+
+  // Waits for all ranks at the end of its scope (so that a scratch
+  // directory declared before it is removed after the last rank's read).
+  struct BarrierAtEnd
+  {
+    MPI_Comm comm;
+    ~BarrierAtEnd()
+    {
+      MPI_Barrier(comm);
+    }
+  };
 
   // Solid-body rotation about (0.5, 0.5), one turn per unit time.
   class RotationVelocity : public Function<2>
@@ -757,10 +769,14 @@ namespace
 
 TEST(LevelSet, CheckpointRestartContinuesExactly)
 {
-  const MPI_Comm    comm = MPI_COMM_WORLD;
-  const std::string file
-    = "/tmp/slump_level_set_checkpoint_np"
-      + std::to_string(Utilities::MPI::n_mpi_processes(comm));
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  // One scratch directory for all ranks, owned by rank 0: the others wait
+  // for its creation, and rank 0 removes it once all are done with it.
+  const slump_test::ScratchDirectory scratch(
+    Utilities::MPI::broadcast(comm, long(::getpid()), 0), root());
+  MPI_Barrier(comm);
+  const BarrierAtEnd all_done{comm};
+  const std::string  file = scratch.path("checkpoint");
   LevelSetParameters parameters;
   parameters.reinitialization_interval = 2; // reinitialise after the restart
   InterfaceRefinementParameters refinement;
