@@ -8,24 +8,23 @@
 // (signorini_coulomb, contact_law.h) and adds the impulse change back to the
 // two bodies, so that the velocities always equal v_free + M^-1 H r.
 //
-// The contacts come packed in the order of the contact graph (block, then
+// The contacts come packed in the order of the contact graph (task, then
 // colour; contact_set.h) and are swept by one of the kernels of
-// nsgs_kernels.h (scalar, AVX2, AVX-512: the same bits). A sweep visits
-// block 0, block 1 and the interface block; inside each block the colours
-// are visited in an order drawn at random (seeded) once per time step, not
-// per sweep (a re-shuffle every sweep costs cache misses and brings
-// nothing: the updates inside a colour commute).
+// nsgs_kernels.h (scalar, AVX2, AVX-512: the same bits). A sweep visits the
+// tasks of sweep_tasks.h phase by phase (the interiors of the strips, the
+// even interfaces, the odd ones, the remainder); inside each task the
+// colours are visited in an order drawn at random (seeded) once per time
+// step, not per sweep (a re-shuffle every sweep costs cache misses and
+// brings nothing: the updates inside a colour commute).
 //
-// Two threads: blocks 0 and 1 share no disk, so a second thread sweeps
-// block 1 while the caller sweeps block 0, and the caller sweeps the
-// interface after both (two synchronisations per sweep). The second thread
-// joins a step after its first convergence check (a settled packing
-// converges there and never wakes it); when it has not started its block by
-// the time the caller is done with block 0 (the other core busy), the
-// caller sweeps block 1 itself, and when the caller keeps waiting for it
-// (more threads than free cores) the solver goes back to one thread for a
-// while (solve()). Either way every block is swept once, in the same order:
-// the result is the same bit for bit on 1 and 2 threads.
+// Two threads (nsgs_team.h): the caller and a second thread claim the tasks
+// of a phase as they go, and the next phase opens once both are done with
+// this one. The second thread joins a step after its first convergence
+// check (a settled packing converges there and never wakes it); when the
+// caller keeps waiting for it, or it sweeps nothing (more threads than free
+// cores), the solver goes back to one thread for a while (solve()). Either
+// way every task is swept once per sweep, in its phase: the result is the
+// same bit for bit on 1 and 2 threads.
 //
 // Convergence: LMGC90's "Quad" criterion, evaluated in a check sweep after
 // first_check sweeps and then every check_interval sweeps (a check sweep
@@ -41,11 +40,13 @@
 #include <slump/dem/contact_graph.h>
 #include <slump/dem/contact_set.h>
 #include <slump/dem/nsgs_kernels.h>
+#include <slump/dem/nsgs_team.h>
 #include <slump/dem/rng.h>
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace slump::dem
 {
@@ -63,8 +64,10 @@ namespace slump::dem
     // Go back to one thread for a while when the second one does not pay
     // (NsgsSolver::solve); false only to measure two threads regardless.
     bool thread_backoff = true;
-    // How the disks are split into the two blocks (contact_graph.h).
+    // How the disks are split into strips (contact_graph.h), and how many
+    // (2 to 64; sweep_tasks.h).
     Partition partition = Partition::spatial;
+    unsigned  strips    = 8;
 
     /// Throws std::invalid_argument naming the first bad entry (a kernel
     /// this processor or build lacks included).
@@ -87,9 +90,10 @@ namespace slump::dem
   struct ThreadStatistics
   {
     std::uint64_t shared_sweeps = 0;  // sweeps with the second thread asked
-    std::uint64_t worker_blocks = 0;  // blocks 1 swept by the second thread
-    double        wait_time     = 0.; // s the caller waited for block 1
-    double        own_time      = 0.; // s the caller swept its block 0
+    std::uint64_t shared_tasks  = 0;  // the tasks of those sweeps
+    std::uint64_t worker_tasks  = 0;  // tasks swept by the second thread
+    double        wait_time     = 0.; // s the caller waited for it
+    double        own_time      = 0.; // s the caller swept its own tasks
     std::uint64_t timed_sweeps  = 0;  // the shared sweeps of the two times
                                       // (the first of each start left out)
     std::uint64_t backoffs = 0;       // pauses on one thread
@@ -111,7 +115,7 @@ namespace slump::dem
     static void apply_impulses(const ContactSet &contacts, SlotVelocities &v);
 
     /// Sweep until the Quad criterion holds or max_sweeps. The colour
-    /// order of each block is drawn from rng.
+    /// order of each task is drawn from rng.
     SolveStatistics solve(ContactSet             &contacts,
                           SlotVelocities         &v,
                           const SolverParameters &parameters,
@@ -121,9 +125,15 @@ namespace slump::dem
     ThreadStatistics thread_statistics() const;
 
   private:
-    struct Workers;
-    std::unique_ptr<Workers> workers;
-    ThreadStatistics         counters;
+    /// The step's colour orders (drawn from rng) and its plan of tasks.
+    void plan_tasks(ContactSet &contacts, Rng &rng);
+
+    std::unique_ptr<SweepTeam> team; // the second thread, once needed
+    ThreadStatistics           counters;
+    // The plan of the step's sweeps and what it points to.
+    SweepPlan             plan;
+    std::vector<unsigned> order, order_first, list;
+    std::vector<TaskSums> sums;
     // Dense sweeps left on one thread after two were found not to pay, and
     // the length of the next such pause.
     unsigned skip = 0, backoff = 256;
