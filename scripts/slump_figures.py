@@ -369,10 +369,69 @@ def mesh_table(out, rows, thresholds=None):
                      f"{f('rupture_angle_deg', '.1f')} | "
                      f"{f('area_drift', '.2e')} | {r.get('n_steps')} | "
                      f"{f('wall_time_s', '.1f')} |")
+    levels = sorted((_num(r, "finest_cell"), _num(r, "runout_final"))
+                    for r in _done(rows)
+                    if _num(r, "finest_cell") and _num(r, "runout_final"))
+    estimate = richardson_estimate(levels[::-1])
+    if estimate:
+        lines += ["", _richardson_sentence(estimate)]
+        with open(os.path.join(out, "mesh_convergence.json"), "w") as fh:
+            json.dump(estimate, fh, indent=2)
     path = os.path.join(out, "mesh_table.md")
     with open(path, "w") as fh:
         fh.write("\n".join(lines) + "\n")
     return path
+
+
+def richardson_estimate(levels):
+    """Richardson extrapolation of a quantity f(h) to h = 0 from its values
+    on the three finest of @p levels, a list of (h, f) ordered from the
+    coarsest to the finest cell with h halved each time. For
+    f(h) = f_0 + C h^p the observed order is p = log2(d_c / d_f) with
+    d_c = f(4h) - f(2h), d_f = f(2h) - f(h), and f_0 = f(h) - d_f / (2^p - 1).
+    Returns None unless the differences have one sign and shrink (the
+    asymptotic range); otherwise a dict with the order, the extrapolated
+    value, its error estimate |f_0 - f(h)| (the distance the finest mesh
+    is from the limit if the order holds) and the grid convergence index
+    of Roache (1994), 1.25 |d_f| / (2^p - 1), the conventional uncertainty
+    of the finest value."""
+    if len(levels) < 3:
+        return None
+    (h2, f2), (h1, f1), (h0, f0) = levels[-3:]
+    if not (abs(h2 / h1 - 2.) < 1e-6 and abs(h1 / h0 - 2.) < 1e-6):
+        return None
+    d_coarse, d_fine = f2 - f1, f1 - f0
+    if d_coarse * d_fine <= 0. or abs(d_fine) >= abs(d_coarse):
+        return None
+    order = math.log2(d_coarse / d_fine)
+    extrapolated = f0 - d_fine / (2. ** order - 1.)
+    return dict(finest_cells=[h2, h1, h0], values=[f2, f1, f0],
+                observed_order=order, extrapolated=extrapolated,
+                error_of_finest=abs(extrapolated - f0),
+                grid_convergence_index=1.25 * abs(d_fine) / (2. ** order - 1.),
+                first_order_extrapolated=f0 - d_fine)
+
+
+def _richardson_sentence(e, formal_order=2.):
+    """The estimate in words; an observed order above @p formal_order (the
+    smeared interface, of a width proportional to h, makes the front at
+    best second order) means the coarsest level is not yet asymptotic, and
+    the first-order estimate then bounds the limit from the other side."""
+    text = (f"Richardson from the three finest levels (cells "
+            f"{e['finest_cells'][0]:.4g}, {e['finest_cells'][1]:.4g}, "
+            f"{e['finest_cells'][2]:.4g}): observed order "
+            f"{e['observed_order']:.2f}, runout at h -> 0 "
+            f"{e['extrapolated']:.4f}, the finest mesh "
+            f"{e['error_of_finest']:.1e} from it (grid convergence index "
+            f"{e['grid_convergence_index']:.1e}).")
+    if e["observed_order"] > formal_order:
+        low, high = sorted((e["extrapolated"], e["first_order_extrapolated"]))
+        text += (f" The order exceeds {formal_order:g}, so the coarsest of "
+                 f"the three is not in the asymptotic range: with order 1 "
+                 f"the limit is {e['first_order_extrapolated']:.4f}, and "
+                 f"the runout at h -> 0 is {(low + high) / 2:.4f} +- "
+                 f"{(high - low) / 2:.4f}.")
+    return text
 
 
 def threshold_levels(out, rows, thresholds=None):

@@ -73,6 +73,11 @@ if(TARGET slump-fem AND TARGET slump-dem)
     TIMEOUT 1200 FIXTURES_REQUIRED "study_fem_small;dem_study_tiny")
 endif()
 
+# The Richardson extrapolation of the mesh study, on exact power laws.
+add_test(NAME study.richardson_estimate
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_richardson_estimate.py)
+set_tests_properties(study.richardson_estimate PROPERTIES LABELS verification)
+
 # A small version of each continuum study (2 runs each, 6 for the friction
 # one; finest level <= 4; 2 jobs), through the driver; each
 # check_fem_*_small.py asserts the study's physical numbers against

@@ -224,6 +224,9 @@ namespace slump::fem
     const auto direct = flow->direct_statistics();
     summary.set("direct_analyses", (unsigned long)direct.analyses);
     summary.set("factorisations", (unsigned long)direct.factorisations);
+    summary.set("direct_factorisation_time_s", direct.factorise_time);
+    summary.set("direct_solves", (unsigned long)direct.solves);
+    summary.set("direct_solve_time_s", direct.solve_time);
     summary.set("assembly_time_s", state.assembly_time);
     summary.set("solve_time_s", state.solve_time);
     summary.set("max_velocity", final_max_velocity);
