@@ -434,6 +434,71 @@ def _richardson_sentence(e, formal_order=2.):
     return text
 
 
+def adaptive_mesh(out, rows, thresholds=None):
+    """Markdown table of the adaptive-mesh study, one row per bulk criterion
+    (Mesh refinement/Static bulk level: 0 = the whole granular phase at the
+    finest level). A grid study (the reference collapse) gives cells, wall
+    time, front at t = 5, rupture angle and area drift, and the changes of
+    front and angle from the whole-phase run; a bisection (the threshold)
+    gives H_c/l_c with its bracket, the runs and the mean wall time and final
+    cells of its stable runs. Writes adaptive_mesh.md (or adaptive_mesh_threshold.md
+    for a bisection)."""
+    key = "Mesh refinement/Static bulk level"
+
+    def label(level):
+        return "whole phase" if not level else f"static bulk at level {level:g}"
+
+    lines = []
+    if thresholds:
+        lc = next((p[0] for p in map(_column_point, _done(rows)) if p), None)
+        lines += ["| bulk criterion | H_c/l_c | runs | stable runs: mean wall (s) "
+                  "| mean final cells |", "|---|---|---|---|---|"]
+        for t in sorted(thresholds, key=lambda t: _num(t, key) or 0):
+            level = _num(t, key)
+            mine = [r for r in _done(rows) if _num(r, key) == level]
+            stable = [r for r in mine if is_stable(r)]
+            wall = (sum(_num(r, "wall_time_s") or 0 for r in stable)
+                    / len(stable)) if stable else None
+            cells = (sum(_num(r, "final_cells") or 0 for r in stable)
+                     / len(stable)) if stable else None
+            value = (f"{float(t['threshold']) / lc:.3f} +- "
+                     f"{float(t['uncertainty']) / lc:.3f}"
+                     if lc and "error" not in t else "-")
+            lines.append(f"| {label(level)} | {value} | {len(mine)} | "
+                         + (f"{wall:.1f}" if wall is not None else "-")
+                         + " | " + (f"{cells:.0f}" if cells is not None else "-")
+                         + " |")
+        name = "adaptive_mesh_threshold.md"
+    else:
+        done = sorted(_done(rows), key=lambda r: _num(r, key) or 0)
+        whole = next((r for r in done if not _num(r, key)), None)
+
+        def change(r, k, fmt):
+            if whole is None or _num(r, k) is None or _num(whole, k) is None:
+                return "-"
+            return format(_num(r, k) - _num(whole, k), fmt)
+        lines += ["| bulk criterion | max cells | final cells | steps | wall (s) "
+                  "| front at t = 5 | change | rupture angle (deg) | change "
+                  "| area drift | unconverged steps |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in done:
+            lines.append(
+                f"| {label(_num(r, key))} | {r.get('max_cells')} | "
+                f"{r.get('final_cells')} | {r.get('n_steps')} | "
+                f"{_num(r, 'wall_time_s'):.1f} | "
+                f"{_num(r, 'runout_final'):.5f} | "
+                f"{change(r, 'runout_final', '+.1e')} | "
+                f"{_num(r, 'rupture_angle_deg'):.2f} | "
+                f"{change(r, 'rupture_angle_deg', '+.2f')} | "
+                f"{_num(r, 'area_drift'):.2e} | "
+                f"{r.get('steps_not_converged')} |")
+        name = "adaptive_mesh.md"
+    path = os.path.join(out, name)
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return path
+
+
 def threshold_levels(out, rows, thresholds=None):
     """The threshold H_c/l_c of a bisection per finest mesh level against
     the finest cell h, with the theory lines of slump-theory --map at the
@@ -589,7 +654,7 @@ def rupture_sensitivity(out, rows, thresholds=None, reference=(1., 0.25),
 
 
 FIGURES = dict(fig3=fig3, fig5=fig5, fig6=fig6, fig9=fig9, fig10=fig10,
-               fig12=fig12, mesh_table=mesh_table,
+               fig12=fig12, mesh_table=mesh_table, adaptive_mesh=adaptive_mesh,
                threshold_levels=threshold_levels,
                rupture_sensitivity=rupture_sensitivity)
 

@@ -185,6 +185,15 @@ class Report:
         if d and os.path.exists(os.path.join(d, "mesh_table.md")):
             self.sections.append("**Mesh study** (reference case, t = 5)\n\n"
                                  + open(os.path.join(d, "mesh_table.md")).read())
+        for name, table, title in (
+                ("fem_adaptive_mesh", "adaptive_mesh.md",
+                 "**Adaptive mesh** (reference case, level 5, t = 5)"),
+                ("fem_adaptive_mesh_threshold", "adaptive_mesh_threshold.md",
+                 "**Adaptive mesh: the threshold** (vertical line, level 5)")):
+            d = self.study(name)
+            if d and os.path.exists(os.path.join(d, table)):
+                self.sections.append(title + "\n\n"
+                                     + open(os.path.join(d, table)).read())
 
     # ----------------------------------------------------------- discrete
     def discrete(self):

@@ -336,9 +336,21 @@ namespace slump::fem
 
   template <int dim> bool ColumnCase<dim>::mark_cells_for_adaptation()
   {
+    // The static bulk coarsens only once the failure surface has formed:
+    // before "Static bulk start" the whole phase stays at the finest level.
+    std::vector<bool> flowing;
+    if (refinement.has_static_bulk()
+        && this->driver().time() >= refinement.static_bulk_start)
+    {
+      const auto &flow = this->driver().get_flow();
+      flowing          = flowing_cells(flow.get_dof_handler(),
+                              flow.solution(),
+                              refinement.flowing_strain_rate);
+    }
     return mark_interface_cells(this->driver().get_triangulation(),
                                 *level_set,
-                                refinement)
+                                refinement,
+                                flowing.empty() ? nullptr : &flowing)
            != 0;
   }
 

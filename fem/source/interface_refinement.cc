@@ -1,8 +1,13 @@
 #include <deal.II/base/mpi.h>
 
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/fe/fe_values.h>
+
 #include <deal.II/lac/vector.h>
 
 #include <slump/fem/interface_refinement.h>
+#include <slump/fem/types.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,6 +51,32 @@ namespace slump
                           "5",
                           Patterns::Integer(1),
                           "Adapt the mesh every N time steps.");
+        prm.declare_entry(
+          "Static bulk level",
+          "0",
+          Patterns::Integer(0, 20),
+          "0: the whole granular phase at the finest level (with 'Refine "
+          "granular phase'). L between 1 and 'Maximum level' - 1: from "
+          "'Static bulk start' on, the granular cells outside the interface "
+          "band that do not flow (see 'Flowing strain rate') are kept at "
+          "level L, the flowing ones and the band at the finest level "
+          "(doc/column.md, the adaptive-mesh study).");
+        prm.declare_entry(
+          "Flowing strain rate",
+          "0.05",
+          Patterns::Double(0.),
+          "A granular cell flows when gamma_dot = sqrt(2 D:D) exceeds this "
+          "(in the units of the run, sqrt(g/H0) in the column's) at one of "
+          "its Gauss points or a face neighbour's. Must lie above the creep "
+          "of the regularised plug, about rho g H0 / eta_max (5e-3 at "
+          "eta_max = 100), and below the shear band's rates (O(1)).");
+        prm.declare_entry(
+          "Static bulk start",
+          "0.5",
+          Patterns::Double(0.),
+          "Time from which the static bulk may coarsen: until then the whole "
+          "phase stays at the finest level, so that the incipient failure "
+          "surface, whose strain rates start from zero, is resolved.");
       }
       prm.leave_subsection();
     }
@@ -60,8 +91,17 @@ namespace slump
         band_width            = prm.get_double("Band width");
         refine_granular_phase = prm.get_bool("Refine granular phase");
         interval              = prm.get_integer("Refinement interval");
+        static_bulk_level     = prm.get_integer("Static bulk level");
+        flowing_strain_rate   = prm.get_double("Flowing strain rate");
+        static_bulk_start     = prm.get_double("Static bulk start");
       }
       prm.leave_subsection();
+      AssertThrow(static_bulk_level == 0
+                    || (static_bulk_level >= minimum_level
+                        && static_bulk_level < maximum_level),
+                  ExcMessage("Mesh refinement: 'Static bulk level' must be 0 "
+                             "or lie between 'Minimum level' and 'Maximum "
+                             "level' - 1."));
       AssertThrow(minimum_level <= maximum_level,
                   ExcMessage("Mesh refinement: 'Minimum level' must not "
                              "exceed 'Maximum level'."));
@@ -87,8 +127,12 @@ namespace slump
     unsigned int
     mark_interface_cells(parallel::distributed::Triangulation<dim> &tria,
                          const LevelSet<dim>                       &level_set,
-                         const InterfaceRefinementParameters       &parameters)
+                         const InterfaceRefinementParameters       &parameters,
+                         const std::vector<bool>                   *flowing)
     {
+      const bool static_bulk = flowing && parameters.has_static_bulk();
+      const int  finest      = static_cast<int>(parameters.maximum_level);
+      const int  coarsest    = static_cast<int>(parameters.minimum_level);
       AssertThrow(&level_set.get_dof_handler().get_triangulation() == &tria,
                   ExcMessage("mark_interface_cells: the level set lives on "
                              "another triangulation."));
@@ -115,41 +159,39 @@ namespace slump
           // cell meets {phi < band} if min_i phi_i - slack < band. This
           // keeps coarse cells that a small inclusion crosses without a
           // node inside it from being missed.
+          const bool whole_phase
+            = parameters.refine_granular_phase
+              && (!static_bulk || (*flowing)[cell->active_cell_index()]);
           const auto meets_band = [&](const double slack)
           {
-            return parameters.refine_granular_phase
+            return whole_phase
                      ? (min_value - slack < band)
                      : (min_value - slack < band && max_value + slack > -band);
           };
           const double slack
             = cell->diameter() / (2. * level_set.get_fe().degree);
+          // The level this cell wants, and the one its parent would want
+          // (twice the slack): coarsen only to a parent that would not be
+          // refined again at the next adaptation (hysteresis).
+          const auto wanted = [&](const double s)
+          {
+            if (meets_band(s))
+              return finest;
+            if (static_bulk && min_value - s < band)
+              return static_cast<int>(parameters.static_bulk_level);
+            return coarsest;
+          };
+          const int target        = wanted(slack);
+          const int parent_target = wanted(2. * slack);
 
           cell->clear_refine_flag();
           cell->clear_coarsen_flag();
-          if (meets_band(slack))
-          {
-            // Refine towards (or coarsen down to) the finest level.
-            if (level < static_cast<int>(parameters.maximum_level))
-            {
-              cell->set_refine_flag();
-              ++n_flagged;
-            }
-            else if (level > static_cast<int>(parameters.maximum_level))
-            {
-              cell->set_coarsen_flag();
-              ++n_flagged;
-            }
-          }
-          else if (level < static_cast<int>(parameters.minimum_level))
+          if (level < target)
           {
             cell->set_refine_flag();
             ++n_flagged;
           }
-          // Coarsen only if the parent (twice the slack) would not meet
-          // the band either: otherwise the parent would be refined again
-          // at the next adaptation (hysteresis against oscillation).
-          else if (level > static_cast<int>(parameters.minimum_level)
-                   && !meets_band(2. * slack))
+          else if (level > target && level > parent_target)
           {
             cell->set_coarsen_flag();
             ++n_flagged;
@@ -166,6 +208,62 @@ namespace slump
             && (cell->refine_flag_set() || cell->coarsen_flag_set()))
           ++n_remaining;
       return Utilities::MPI::sum(n_remaining, tria.get_communicator());
+    }
+
+
+    template <int dim, typename VectorType>
+    std::vector<bool> flowing_cells(const DoFHandler<dim> &dof_handler,
+                                    const VectorType      &solution,
+                                    const double           strain_rate)
+    {
+      const auto                      &tria = dof_handler.get_triangulation();
+      const QGauss<dim>                quadrature(dof_handler.get_fe().degree);
+      FEValues<dim>                    fe_values(dof_handler.get_fe(),
+                              quadrature,
+                              update_gradients);
+      const FEValuesExtractors::Vector velocity(0);
+      std::vector<SymmetricTensor<2, dim>> D(quadrature.size());
+      std::vector<bool>                    above(tria.n_active_cells(), false);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (!cell->is_artificial())
+        {
+          fe_values.reinit(cell);
+          fe_values[velocity].get_function_symmetric_gradients(solution, D);
+          for (const auto &d : D)
+            if (std::sqrt(2. * (d * d)) > strain_rate)
+            {
+              above[cell->active_cell_index()] = true;
+              break;
+            }
+        }
+      // One cell of margin: a cell flows if it or a face neighbour is above
+      // the threshold (finer neighbours across a hanging face included).
+      std::vector<bool> flowing(above);
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->is_locally_owned() && !above[cell->active_cell_index()])
+          for (const unsigned int f : cell->face_indices())
+          {
+            if (cell->at_boundary(f))
+              continue;
+            const auto neighbor = cell->neighbor(f);
+            bool       hit      = false;
+            if (neighbor->has_children())
+            {
+              for (unsigned int c = 0; c < cell->face(f)->n_children(); ++c)
+              {
+                const auto child = cell->neighbor_child_on_subface(f, c);
+                hit              = hit || above[child->active_cell_index()];
+              }
+            }
+            else
+              hit = above[neighbor->active_cell_index()];
+            if (hit)
+            {
+              flowing[cell->active_cell_index()] = true;
+              break;
+            }
+          }
+      return flowing;
     }
 
 
@@ -216,11 +314,17 @@ namespace slump
     template unsigned int
     mark_interface_cells(parallel::distributed::Triangulation<2> &,
                          const LevelSet<2> &,
-                         const InterfaceRefinementParameters &);
+                         const InterfaceRefinementParameters &,
+                         const std::vector<bool> *);
     template unsigned int
     mark_interface_cells(parallel::distributed::Triangulation<3> &,
                          const LevelSet<3> &,
-                         const InterfaceRefinementParameters &);
+                         const InterfaceRefinementParameters &,
+                         const std::vector<bool> *);
+    template std::vector<bool>
+    flowing_cells(const DoFHandler<2> &, const VectorType &, const double);
+    template std::vector<bool>
+    flowing_cells(const DoFHandler<3> &, const VectorType &, const double);
     template bool
     adapt_mesh_to_interface(parallel::distributed::Triangulation<2> &,
                             LevelSet<2> &,

@@ -25,6 +25,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <tuple>
+#include <utility>
 
 #include "mpi_environment.h"
 
@@ -64,6 +66,40 @@ namespace
       }
     }
   };
+
+  // Velocity (0, (x - 1.5)^2) for x > 1.5, at rest elsewhere; no pressure.
+  class ShearedStrip : public Function<dim>
+  {
+  public:
+    ShearedStrip()
+        : Function<dim>(dim + 1)
+    {
+    }
+    double value(const Point<dim>  &p,
+                 const unsigned int component) const override
+    {
+      const double s = std::max(p[0] - 1.5, 0.);
+      return component == 1 ? s * s : 0.;
+    }
+  };
+
+  // Distribute the Taylor-Hood DoFs, velocity block first, and return the
+  // owned and the relevant (ghosted) partitionings of the two blocks.
+  std::pair<std::vector<IndexSet>, std::vector<IndexSet>>
+  distribute_taylor_hood(DoFHandler<dim> &dof_handler, const FESystem<dim> &fe)
+  {
+    dof_handler.distribute_dofs(fe);
+    std::vector<unsigned int> block_component(dim + 1, 0);
+    block_component[dim] = 1;
+    DoFRenumbering::component_wise(dof_handler, block_component);
+    const auto n
+      = DoFTools::count_dofs_per_fe_block(dof_handler, block_component);
+    const IndexSet owned = dof_handler.locally_owned_dofs();
+    IndexSet       relevant;
+    DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+    return {{owned.get_view(0, n[0]), owned.get_view(n[0], n[0] + n[1])},
+            {relevant.get_view(0, n[0]), relevant.get_view(n[0], n[0] + n[1])}};
+  }
 
   // Largest |v_h - I_h f| over the owned DoFs.
   template <typename VectorType>
@@ -211,18 +247,10 @@ TEST(InterfaceRefinement, TransfersAreExactForFieldsInTheSpace)
   AffineConstraints<double>          flow_constraints;
   const auto                         setup_flow = [&]()
   {
-    flow_dof.distribute_dofs(fe_flow);
-    std::vector<unsigned int> block_component(dim + 1, 0);
-    block_component[dim] = 1;
-    DoFRenumbering::component_wise(flow_dof, block_component);
-    const auto n = DoFTools::count_dofs_per_fe_block(flow_dof, block_component);
-    const IndexSet owned = flow_dof.locally_owned_dofs();
-    IndexSet       relevant;
+    std::tie(owned_partitioning, relevant_partitioning)
+      = distribute_taylor_hood(flow_dof, fe_flow);
+    IndexSet relevant;
     DoFTools::extract_locally_relevant_dofs(flow_dof, relevant);
-    owned_partitioning
-      = {owned.get_view(0, n[0]), owned.get_view(n[0], n[0] + n[1])};
-    relevant_partitioning
-      = {relevant.get_view(0, n[0]), relevant.get_view(n[0], n[0] + n[1])};
     flow.reinit(owned_partitioning, relevant_partitioning, MPI_COMM_WORLD);
     flow_owned.reinit(owned_partitioning, MPI_COMM_WORLD);
     flow_constraints.clear();
@@ -300,6 +328,24 @@ TEST(InterfaceRefinement, Parameters)
                               "  set Maximum level = 4\n"
                               "end\n");
   EXPECT_ANY_THROW(parameters.parse_parameters(bad));
+
+  // The static bulk must lie strictly between the two levels (0: none).
+  for (const auto &[level, valid] : std::vector<std::pair<std::string, bool>>{
+         {"0", true}, {"4", true}, {"2", false}, {"6", false}})
+  {
+    ParameterHandler bulk;
+    InterfaceRefinementParameters::declare_parameters(bulk);
+    bulk.parse_input_from_string("subsection Mesh refinement\n"
+                                 "  set Minimum level = 3\n"
+                                 "  set Maximum level = 6\n"
+                                 "  set Static bulk level = "
+                                 + level + "\nend\n");
+    InterfaceRefinementParameters p;
+    if (valid)
+      EXPECT_NO_THROW(p.parse_parameters(bulk)) << level;
+    else
+      EXPECT_ANY_THROW(p.parse_parameters(bulk)) << level;
+  }
 }
 
 
@@ -358,4 +404,96 @@ TEST(InterfaceRefinement, Column3D)
   transferred = level_set.solution();
   exact -= transferred;
   EXPECT_LT(exact.linfty_norm(), 1e-12);
+}
+
+
+// The static bulk ("Static bulk level"): under a velocity that shears only
+// a strip of the column, u = (0, (x - 1.5)^2) for x > 1.5 (gamma_dot =
+// 2 (x - 1.5), above the threshold 0.05 from x = 1.525; rigid elsewhere,
+// D = 0), the bulk away from the strip and from the band coarsens to the
+// static level while the strip and the band stay at the finest level; the
+// whole phase returns to the finest level once the flow indicator is
+// dropped.
+TEST(InterfaceRefinement, StaticBulkFollowsTheFlow)
+{
+  parallel::distributed::Triangulation<dim> tria(MPI_COMM_WORLD);
+  GridGenerator::subdivided_hyper_rectangle(tria,
+                                            {4, 2},
+                                            Point<dim>(0., 0.),
+                                            Point<dim>(4., 2.));
+  InterfaceRefinementParameters refinement;
+  refinement.minimum_level       = 1;
+  refinement.maximum_level       = 5; // h = 1/32
+  refinement.band_width          = 2.;
+  refinement.static_bulk_level   = 3;
+  refinement.flowing_strain_rate = 0.05;
+  ASSERT_TRUE(refinement.has_static_bulk());
+
+  const SignedDistanceBox<dim> column(Point<dim>(0., 0.), Point<dim>(2., 1.));
+  LevelSetParameters           parameters;
+  LevelSet<dim>                level_set(tria, parameters);
+  tria.refine_global(refinement.minimum_level);
+  initial_interface_refinement(tria, level_set, column, refinement);
+
+  const FESystem<dim> fe_flow(FE_Q<dim>(2), dim, FE_Q<dim>(1), 1);
+  DoFHandler<dim>     flow_dof(tria);
+  const auto          sheared_strip = [&]()
+  {
+    const auto [owned, relevant] = distribute_taylor_hood(flow_dof, fe_flow);
+    TrilinosWrappers::MPI::BlockVector flow(owned, relevant, MPI_COMM_WORLD),
+      flow_owned(owned, MPI_COMM_WORLD);
+    VectorTools::interpolate(flow_dof, ShearedStrip(), flow_owned);
+    flow = flow_owned;
+    return flowing_cells(flow_dof, flow, refinement.flowing_strain_rate);
+  };
+
+  for (unsigned int cycle = 0; cycle < 4; ++cycle)
+  {
+    const auto flowing = sheared_strip();
+    if (mark_interface_cells(tria, level_set, refinement, &flowing) == 0)
+      break;
+    level_set.prepare_for_coarsening_and_refinement();
+    tria.execute_coarsening_and_refinement();
+    level_set.finish_coarsening_and_refinement();
+  }
+
+  unsigned int n_bulk = 0, n_bulk_not_static = 0, n_strip = 0,
+               n_strip_not_finest = 0, n_band_not_finest = 0;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      const Point<dim> c   = cell->center();
+      const double     phi = column.value(c);
+      // Away from the band (2 cells) and from the level-4 grading (two
+      // cells of 1/16) on either side.
+      if (c[0] > 0.3 && c[0] < 1.2 && c[1] > 0.3 && c[1] < 0.7)
+      {
+        ++n_bulk;
+        n_bulk_not_static += cell->level() != 3;
+      }
+      if (phi < 0. && c[0] > 1.56)
+      {
+        ++n_strip;
+        n_strip_not_finest += cell->level() != 5;
+      }
+      if (std::abs(phi) < 2. / 32.)
+        n_band_not_finest += cell->level() != 5;
+    }
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  EXPECT_GT(Utilities::MPI::sum(n_bulk, comm), 0u);
+  EXPECT_EQ(Utilities::MPI::sum(n_bulk_not_static, comm), 0u);
+  // The strip x in [1.56, 2] x [0, 1] at h = 1/32: at least 14 x 32 cells.
+  EXPECT_GE(Utilities::MPI::sum(n_strip, comm), 14u * 32u);
+  EXPECT_EQ(Utilities::MPI::sum(n_strip_not_finest, comm), 0u);
+  EXPECT_EQ(Utilities::MPI::sum(n_band_not_finest, comm), 0u);
+
+  // Without the indicator the whole phase wants the finest level again.
+  for (unsigned int cycle = 0; cycle < 4; ++cycle)
+    if (!adapt_mesh_to_interface(tria, level_set, refinement))
+      break;
+  unsigned int n_granular_not_finest = 0;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned() && column.value(cell->center()) < 0.)
+      n_granular_not_finest += cell->level() != 5;
+  EXPECT_EQ(Utilities::MPI::sum(n_granular_not_finest, comm), 0u);
 }

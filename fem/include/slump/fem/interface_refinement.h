@@ -12,11 +12,19 @@
 //                                min_i phi_i < b and max_i phi_i > -b  (band
 //                                only, "Refine granular phase = false"),
 // with the band half-width b = w h_finest (w = "Band width" in finest
-// cells). Cells that want the finest level are refined up to the maximum
-// level, all others coarsened down to the minimum level, one level per
-// adaptation (p4est keeps the 2:1 balance). Between two adaptations the
-// interface moves by at most CFL * n_steps finest cells, so the band must
-// satisfy w > CFL * interval (checked by check_band_width()).
+// cells). With a static bulk ("Static bulk level" L_s > 0), the granular
+// cells outside the band that do not flow want only level L_s: a cell flows
+// when the strain rate gamma_dot = sqrt(2 D:D) exceeds "Flowing strain
+// rate" at one of its Gauss points, or a face neighbour's does (one cell of
+// margin for the shear band's drift between two adaptations; flowing_cells()).
+// The plug of the regularised law creeps at gamma_dot ~ |tau| / eta_max,
+// below the threshold, so a column that stands, or the dead zone and the
+// deposit of one that has collapsed, is resolved at L_s inside and at the
+// finest level only along its surface. Cells that want the finest level are
+// refined up to the maximum level, all others coarsened down to the minimum
+// level, one level per adaptation (p4est keeps the 2:1 balance). Between two
+// adaptations the interface moves by at most CFL * n_steps finest cells, so the
+// band must satisfy w > CFL * interval (checked by check_band_width()).
 //
 // Coupling with a flow solver (same triangulation):
 //   mark_interface_cells(tria, level_set, parameters);  // + other flags
@@ -35,6 +43,8 @@
 #include <slump/fem/level_set.h>
 #include <slump/fem/solution_transfer_helper.h>
 
+#include <vector>
+
 namespace slump
 {
   namespace fem
@@ -48,6 +58,18 @@ namespace slump
       double       band_width            = 4.;
       bool         refine_granular_phase = true;
       unsigned int interval              = 5;
+      /// Level of the granular bulk that does not flow; 0: the whole phase
+      /// at the finest level (no static bulk).
+      unsigned int static_bulk_level   = 0;
+      double       flowing_strain_rate = 0.05;
+      /// Time from which the bulk may coarsen (the incipient failure surface
+      /// is resolved at the finest level until then).
+      double static_bulk_start = 0.5;
+
+      bool has_static_bulk() const
+      {
+        return static_bulk_level > 0 && static_bulk_level < maximum_level;
+      }
 
       static void declare_parameters(dealii::ParameterHandler &prm);
 
@@ -61,13 +83,28 @@ namespace slump
 
 
     /// Set refinement/coarsening flags on the locally owned cells from the
-    /// level set (replacing flags already set on them). Returns the global
-    /// number of flagged cells.
+    /// level set (replacing flags already set on them). With @p flowing
+    /// (indexed by active_cell_index(), from flowing_cells()) and a static
+    /// bulk in @p parameters, granular cells outside the band that do not
+    /// flow want the static bulk level; without it the whole phase wants
+    /// the finest level. Returns the global number of flagged cells.
     template <int dim>
     unsigned int mark_interface_cells(
       dealii::parallel::distributed::Triangulation<dim> &tria,
       const LevelSet<dim>                               &level_set,
-      const InterfaceRefinementParameters               &parameters);
+      const InterfaceRefinementParameters               &parameters,
+      const std::vector<bool>                           *flowing = nullptr);
+
+
+    /// The cells that flow: gamma_dot = sqrt(2 D(u):D(u)) of the velocity
+    /// (components 0..dim-1 of @p solution, a ghosted vector on
+    /// @p dof_handler) above @p strain_rate at a Gauss point of the cell or
+    /// of a face neighbour. Evaluated on the locally owned and ghost cells;
+    /// indexed by active_cell_index().
+    template <int dim, typename VectorType>
+    std::vector<bool> flowing_cells(const dealii::DoFHandler<dim> &dof_handler,
+                                    const VectorType              &solution,
+                                    const double                   strain_rate);
 
 
     /// One adaptation of a triangulation that carries only the level set
