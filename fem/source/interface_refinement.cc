@@ -63,13 +63,15 @@ namespace slump
           "(doc/column.md, the adaptive-mesh study).");
         prm.declare_entry(
           "Flowing strain rate",
-          "0.05",
+          "0.01",
           Patterns::Double(0.),
           "A granular cell flows when gamma_dot = sqrt(2 D:D) exceeds this "
           "(in the units of the run, sqrt(g/H0) in the column's) at one of "
           "its Gauss points or a face neighbour's. Must lie above the creep "
           "of the regularised plug, about rho g H0 / eta_max (5e-3 at "
-          "eta_max = 100), and below the shear band's rates (O(1)).");
+          "eta_max = 100), and below the shear band's rates (O(1)); the "
+          "slow failure of a column near its threshold flows at 1e-2 to "
+          "1e-1, and 0.05 stiffened it (doc/column.md).");
         prm.declare_entry(
           "Static bulk start",
           "0.5",

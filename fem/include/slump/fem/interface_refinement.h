@@ -61,7 +61,7 @@ namespace slump
       /// Level of the granular bulk that does not flow; 0: the whole phase
       /// at the finest level (no static bulk).
       unsigned int static_bulk_level   = 0;
-      double       flowing_strain_rate = 0.05;
+      double       flowing_strain_rate = 0.01;
       /// Time from which the bulk may coarsen (the incipient failure surface
       /// is resolved at the finest level until then).
       double static_bulk_start = 0.5;
