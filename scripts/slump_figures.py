@@ -457,10 +457,11 @@ def adaptive_mesh(out, rows, thresholds=None):
             level = _num(t, key)
             mine = [r for r in _done(rows) if _num(r, key) == level]
             stable = [r for r in mine if is_stable(r)]
-            wall = (sum(_num(r, "wall_time_s") or 0 for r in stable)
-                    / len(stable)) if stable else None
-            cells = (sum(_num(r, "final_cells") or 0 for r in stable)
-                     / len(stable)) if stable else None
+
+            def mean(k):
+                return (sum(_num(r, k) or 0 for r in stable) / len(stable)
+                        if stable else None)
+            wall, cells = mean("wall_time_s"), mean("final_cells")
             value = (f"{float(t['threshold']) / lc:.3f} +- "
                      f"{float(t['uncertainty']) / lc:.3f}"
                      if lc and "error" not in t else "-")
@@ -536,13 +537,10 @@ def threshold_levels(out, rows, thresholds=None):
         summary["extrapolated_uncertainty"] = abs(first - x0) + u0 + u1
         ax.plot([0, h0, h1], [first, x0, x1], "C0:", lw=1,
                 label=f"first order to h = 0: {first:.2f}")
-    if len(pts) >= 3:
-        d_coarse, d_fine = pts[-3][2] - pts[-2][2], pts[-2][2] - pts[-1][2]
-        if d_coarse * d_fine > 0 and abs(d_fine) < abs(d_coarse):
-            order = math.log(abs(d_coarse / d_fine), 2)
-            summary["observed_order"] = order
-            summary["extrapolated_observed_order"] = (
-                pts[-1][2] - d_fine / (2 ** order - 1))
+    estimate = richardson_estimate([(p[1], p[2]) for p in pts])
+    if estimate:
+        summary["observed_order"] = estimate["observed_order"]
+        summary["extrapolated_observed_order"] = estimate["extrapolated"]
     mu = _static_friction(rows[0]) if rows else 0.38
     r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
     theory = theory_csv("map", mu_s=mu, width=r0, far_side="symmetry plane",

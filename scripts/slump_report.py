@@ -181,11 +181,9 @@ class Report:
                 "**Rupture angle sensitivity** (level 5; angles in deg per "
                 "threshold factor of 1e-2 sqrt(g R0) and detection window)"
                 "\n\n" + open(os.path.join(d, "rupture_sensitivity.md")).read())
-        d = self.study("fem_mesh")
-        if d and os.path.exists(os.path.join(d, "mesh_table.md")):
-            self.sections.append("**Mesh study** (reference case, t = 5)\n\n"
-                                 + open(os.path.join(d, "mesh_table.md")).read())
         for name, table, title in (
+                ("fem_mesh", "mesh_table.md",
+                 "**Mesh study** (reference case, t = 5)"),
                 ("fem_adaptive_mesh", "adaptive_mesh.md",
                  "**Adaptive mesh** (reference case, level 5, t = 5)"),
                 ("fem_adaptive_mesh_threshold", "adaptive_mesh_threshold.md",

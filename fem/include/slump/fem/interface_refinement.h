@@ -20,11 +20,12 @@
 // The plug of the regularised law creeps at gamma_dot ~ |tau| / eta_max,
 // below the threshold, so a column that stands, or the dead zone and the
 // deposit of one that has collapsed, is resolved at L_s inside and at the
-// finest level only along its surface. Cells that want the finest level are
-// refined up to the maximum level, all others coarsened down to the minimum
-// level, one level per adaptation (p4est keeps the 2:1 balance). Between two
-// adaptations the interface moves by at most CFL * n_steps finest cells, so the
-// band must satisfy w > CFL * interval (checked by check_band_width()).
+// finest level only along its surface. Each cell is refined or coarsened
+// towards the level it wants (the finest, the static bulk's, or the minimum
+// level for the air), one level per adaptation (p4est keeps the 2:1 balance).
+// Between two adaptations the interface moves by at most CFL * n_steps finest
+// cells, so the band must satisfy w > CFL * interval (checked by
+// check_band_width()).
 //
 // Coupling with a flow solver (same triangulation):
 //   mark_interface_cells(tria, level_set, parameters);  // + other flags
