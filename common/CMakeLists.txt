@@ -4,24 +4,25 @@
 # (errors and exit codes, parameter files, the run context and summary.json,
 # checkpoint records and fingerprints, the signal guard, CSV series, progress
 # lines, the plot scripts).
-# The version of the source tree when the build is configured (git
+# The version of the source tree when the executables are built (git
 # describe; the project's version outside a git checkout), for --version and
-# summary.json (build_info.h).
-set(SLUMP_VERSION_TEXT ${PROJECT_VERSION})
-find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
-    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git_describe
-    RESULT_VARIABLE _git_result OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(_git_result EQUAL 0 AND _git_describe)
-    set(SLUMP_VERSION_TEXT "${PROJECT_VERSION} (git ${_git_describe})")
-  endif()
-endif()
+# summary.json (build_info.h): rewritten by a target that runs at every
+# build, since a version taken when the build is configured goes stale with
+# the next commit.
+add_custom_target(slump_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/source/build_version.cc.in
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/build_version.cc
+    -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_version.cc
+  COMMENT "slump version from git describe")
 configure_file(source/build_info.cc.in
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
 
 add_library(slump_common
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/build_version.cc
   source/application.cc
   source/checkpoint_record.cc
   source/checks.cc
@@ -45,6 +46,7 @@ add_library(slump_common
 target_include_directories(slump_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 slump_setup_target(slump_common)
+add_dependencies(slump_common slump_version)
 
 add_executable(slump-theory apps/slump_theory.cc)
 target_link_libraries(slump-theory slump_common)
