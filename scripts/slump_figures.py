@@ -206,10 +206,21 @@ def _plot_theory(ax, rows, x, lines):
 
 
 def _static_friction(row):
-    for key in ("Material model/mu(I)/Static friction",
-                "Rheology/Static friction", "static_friction"):
+    """mu_s of a run: a swept entry of its row or, when the study fixes it
+    (subsection Fixed, not in the row), the input its case record holds;
+    0.38 (the default of the parameter files) only when neither says."""
+    keys = ("Material model/mu(I)/Static friction", "Rheology/Static friction",
+            "static_friction")
+    for key in keys:
         if _num(row, key) is not None:
             return _num(row, key)
+    record = os.path.join(row.get("case_dir", ""), "case.json")
+    if os.path.exists(record):
+        with open(record) as f:
+            entries = json.load(f).get("input", {})
+        for key in keys:
+            if _num(entries, key) is not None:
+                return _num(entries, key)
     return 0.38
 
 
@@ -247,6 +258,7 @@ def fig6(out, rows, thresholds=None):
             ax.scatter(*zip(*sel), marker=style["marker"], c=style["color"],
                        label=style["label"], s=18)
     mu = _static_friction(rows[0]) if rows else 0.38
+    summary["mu_s"] = mu
     r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
     lmax = max([p[0] for p in pts] + [0.3]) * 1.1
     _plot_theory(ax, theory_csv("map", mu_s=mu, width=r0,
@@ -500,29 +512,49 @@ def adaptive_mesh(out, rows, thresholds=None):
     return path
 
 
+def _bisects_cohesion(threshold):
+    return threshold.get("parameter", "").endswith("Cohesive length over H0")
+
+
+def _threshold_ratio(threshold, fixed):
+    """(H_c/l_c, its uncertainty, l_c at the threshold) of one bisection's
+    threshold, `fixed` being what the line holds fixed: on the vertical
+    line of Fig. 6 (H0 bisected) the cohesive length l_c, H_c/l_c =
+    threshold / l_c; on the horizontal line (l_c/H0 bisected) the height
+    H0, H_c/l_c = 1 / threshold, with the uncertainty u / threshold^2."""
+    x, u = float(threshold["threshold"]), float(threshold["uncertainty"])
+    if _bisects_cohesion(threshold):
+        return 1. / x, u / x ** 2, x * fixed
+    return x / fixed, u / fixed, fixed
+
+
 def threshold_levels(out, rows, thresholds=None):
     """The threshold H_c/l_c of a bisection per finest mesh level against
-    the finest cell h, with the theory lines of slump-theory --map at the
-    study's l_c (Eq. 3 = Davis's wedge, the invariant law's wedge and log
-    spiral), and its extrapolation to h = 0: first order from the two finest
-    levels (x_0 = 2 x_h - x_2h for halved cells), and, with three levels,
-    the observed order p = log2(d_coarse / d_fine) when the differences
-    shrink. Writes threshold_levels.json."""
+    the finest cell h, on either line of Fig. 6 (_threshold_ratio), with the
+    theory lines of slump-theory --map at the study's l_c (Eq. 3 = Davis's
+    wedge, the invariant law's wedge and log spiral), and its extrapolation
+    to h = 0: first order from the two finest levels (x_0 = 2 x_h - x_2h for
+    halved cells), and, with three levels, the observed order and limit of
+    richardson_estimate. Writes threshold_levels.json."""
     cell = {}
     for r in _done(rows):
         level, h = _num(r, "Mesh refinement/Maximum level"), _num(r, "finest_cell")
         if level is not None and h:
             cell[int(level)] = h
-    lc = next((p[0] for p in map(_column_point, _done(rows)) if p), None)
-    pts = []
+    points = [p for p in map(_column_point, _done(rows)) if p]
+    vertical = not any(map(_bisects_cohesion, thresholds or []))
+    pts, lc = [], None
     for t in thresholds or []:
         level = _num(t, "Mesh refinement/Maximum level")
-        if level is None or "error" in t or int(level) not in cell or not lc:
+        if level is None or "error" in t or int(level) not in cell or not points:
             continue
-        pts.append((int(level), cell[int(level)], float(t["threshold"]) / lc,
-                    float(t["uncertainty"]) / lc))
+        fixed = points[0][0] if vertical else points[0][1]
+        value, uncertainty, lc = _threshold_ratio(t, fixed)
+        pts.append((int(level), cell[int(level)], value, uncertainty))
     pts.sort()
-    summary = dict(l_c=lc, levels=[dict(level=l, finest_cell=h, H_c_over_l_c=v,
+    summary = dict(line="vertical (H0 bisected)" if vertical
+                   else "horizontal (l_c bisected)",
+                   l_c=lc, levels=[dict(level=l, finest_cell=h, H_c_over_l_c=v,
                                         uncertainty=u)
                                    for l, h, v, u in pts])
     fig, ax = plt.subplots(figsize=(5, 4))
@@ -539,9 +571,19 @@ def threshold_levels(out, rows, thresholds=None):
                 label=f"first order to h = 0: {first:.2f}")
     estimate = richardson_estimate([(p[1], p[2]) for p in pts])
     if estimate:
+        # The observed order of differences no larger than the bisection's
+        # brackets is noise: it is kept only when each difference exceeds
+        # twice the sum of the two uncertainties it is made of.
+        u = [p[3] for p in pts[-3:]]
+        d = [pts[-3][2] - pts[-2][2], pts[-2][2] - pts[-1][2]]
+        resolved = (abs(d[0]) > 2. * (u[0] + u[1])
+                    and abs(d[1]) > 2. * (u[1] + u[2]))
         summary["observed_order"] = estimate["observed_order"]
-        summary["extrapolated_observed_order"] = estimate["extrapolated"]
+        summary["observed_order_resolved"] = resolved
+        if resolved:
+            summary["extrapolated_observed_order"] = estimate["extrapolated"]
     mu = _static_friction(rows[0]) if rows else 0.38
+    summary["mu_s"] = mu
     r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
     theory = theory_csv("map", mu_s=mu, width=r0, far_side="symmetry plane",
                         map_max=lc or 0.2, map_rows=2) if lc else None
@@ -562,6 +604,58 @@ def threshold_levels(out, rows, thresholds=None):
     with open(os.path.join(out, "threshold_levels.json"), "w") as f:
         json.dump(summary, f, indent=2)
     return _save(fig, out, "threshold_levels.png")
+
+
+def threshold_convergence(summaries, out):
+    """Every line of the map on one plot: H_c/l_c per finest level divided
+    by Eq. 3 at its mu_s, from the threshold_levels.json of each study
+    (summaries: [(label, summary)]), with the invariant law's log spiral
+    and planar wedge of each mu_s as marks at h = 0 and the first-order
+    extrapolations dotted. Writes threshold_convergence.png and
+    threshold_convergence.md (the table of every value); returns the
+    path of the figure."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    table = ["| line | mu_s | " + " | ".join(
+        f"level {l}" for l in (4, 5, 6, 7)) + " | first order to h = 0 | "
+        "Eq. 3 | invariant log spiral | invariant wedge |",
+        "|---|---|" + "---|" * 8]
+    for k, (label, s) in enumerate(summaries):
+        eq3 = s.get("H_c_over_l_c")
+        levels = s.get("levels", [])
+        if not eq3 or not levels:
+            continue
+        color = f"C{k}"
+        h = [l["finest_cell"] for l in levels]
+        ax.errorbar(h, [l["H_c_over_l_c"] / eq3 for l in levels],
+                    yerr=[l["uncertainty"] / eq3 for l in levels], fmt="o-",
+                    color=color, capsize=3, label=label)
+        first = s.get("extrapolated_first_order")
+        if first is not None and len(levels) >= 2:
+            ax.plot([0, h[-1]], [first / eq3, levels[-1]["H_c_over_l_c"] / eq3],
+                    ":", color=color, lw=1)
+        for key, marker in (("H_c_spiral_invariant_over_l_c", "_"),
+                            ("H_c_invariant_over_l_c", "x")):
+            if s.get(key):
+                ax.plot([-0.004 * (k + 1)], [s[key] / eq3], marker,
+                        color=color, ms=9, mew=2)
+        by_level = {l["level"]: l for l in levels}
+        cells = [f"{by_level[l]['H_c_over_l_c']:.3f} +- "
+                 f"{by_level[l]['uncertainty']:.3f}" if l in by_level else "-"
+                 for l in (4, 5, 6, 7)]
+        extra = (f"{first:.2f} +- {s['extrapolated_uncertainty']:.2f}"
+                 if first is not None and len(levels) >= 2 else "-")
+        table.append(f"| {label} | {s.get('mu_s', '')} | " + " | ".join(cells)
+                     + f" | {extra} | {eq3:.3f} | "
+                     f"{s.get('H_c_spiral_invariant_over_l_c', 0):.3f} | "
+                     f"{s.get('H_c_invariant_over_l_c', 0):.3f} |")
+    ax.axhline(1., ls="--", color="k", lw=1, label="Eq. 3 (= Davis wedge)")
+    ax.set_xlabel("finest cell h (same unit as $H_0$); marks at h < 0: "
+                  "invariant log spiral (-), wedge (x)", fontsize=8)
+    ax.set_ylabel(r"$H_c / H_c^{\mathrm{Eq.\,3}}$")
+    ax.legend(fontsize=7)
+    with open(os.path.join(out, "threshold_convergence.md"), "w") as f:
+        f.write("\n".join(table) + "\n")
+    return _save(fig, out, "threshold_convergence.png")
 
 
 def _rupture_key(threshold, window):

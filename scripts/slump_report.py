@@ -193,6 +193,46 @@ class Report:
                 self.sections.append(title + "\n\n"
                                      + open(os.path.join(d, table)).read())
 
+    def threshold_convergence(self):
+        """The threshold against the mesh on every line of the map that has
+        been bisected per level (the study_fem_threshold_levels*.prm
+        studies): a row per line with its finest level and first-order
+        limit, the table of every level and one figure of all lines."""
+        summaries = []
+        for name, label in (
+                ("fem_threshold_levels", "vertical, mu_s = 0.38"),
+                ("fem_threshold_levels_mu030", "vertical, mu_s = 0.3"),
+                ("fem_threshold_levels_mu050", "vertical, mu_s = 0.5"),
+                ("fem_threshold_levels_cohesion", "horizontal, mu_s = 0.38")):
+            d = self.study(name)
+            s = read_json(os.path.join(d, "threshold_levels.json")) if d \
+                else None
+            if not s or not s.get("levels"):
+                continue
+            summaries.append((label, s))
+            finest = s["levels"][-1]
+            note = f"finest level {finest['level']}"
+            if s.get("extrapolated_first_order") is not None:
+                note += (f"; first order to h = 0: "
+                         f"{s['extrapolated_first_order']:.2f} +- "
+                         f"{s['extrapolated_uncertainty']:.2f}")
+            self.add(f"continuum H_c/l_c against the mesh, {label}",
+                     f"{finest['H_c_over_l_c']:.3f} +- "
+                     f"{finest['uncertainty']:.3f}",
+                     f"Eq. 3: {s['H_c_over_l_c']:.3f}; invariant log spiral: "
+                     f"{s['H_c_spiral_invariant_over_l_c']:.3f}; invariant "
+                     f"wedge: {s['H_c_invariant_over_l_c']:.3f}", note)
+        if not summaries:
+            return
+        slump_figures.threshold_convergence(summaries, self.fig_dir)
+        rel = os.path.relpath(os.path.join(self.fig_dir,
+                                           "threshold_convergence.png"),
+                              os.path.dirname(self.out))
+        self.sections.append(
+            "**The threshold against the mesh** (H_c/l_c per finest level)\n\n"
+            + open(os.path.join(self.fig_dir, "threshold_convergence.md")).read()
+            + f"\n![threshold against the mesh, every line]({rel})\n")
+
     # ----------------------------------------------------------- discrete
     def discrete(self):
         all_rows = []
@@ -522,6 +562,7 @@ def main(argv):
     if opts["page"] in ("all", "main"):
         r = Report(opts["runs"], opts["out"], opts["build_dir"])
         r.continuum()
+        r.threshold_convergence()
         fit = r.discrete()
         if fit:
             r.fig11(fit)

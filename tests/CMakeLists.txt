@@ -77,6 +77,9 @@ endif()
 add_test(NAME study.richardson_estimate
   COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_richardson_estimate.py)
 set_tests_properties(study.richardson_estimate PROPERTIES LABELS verification)
+add_test(NAME study.threshold_ratio
+  COMMAND ${SLUMP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_threshold_ratio.py)
+set_tests_properties(study.threshold_ratio PROPERTIES LABELS verification)
 
 # A small version of each continuum study (2 runs each, 6 for the friction
 # one; finest level <= 4; 2 jobs), through the driver; each
