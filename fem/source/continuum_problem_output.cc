@@ -209,9 +209,7 @@ namespace slump::fem
                   ? linear.direct_package
                   : std::string("fgmres"));
     summary.set("nonlinear_method",
-                nonlinear.method == NonlinearSolverParameters::Method::newton
-                  ? "newton"
-                  : "picard");
+                NonlinearSolverParameters::name(nonlinear.method));
     summary.set("nonlinear_iterations",
                 (unsigned long)state.nonlinear_iterations);
     summary.set("linear_iterations", (unsigned long)state.linear_iterations);
