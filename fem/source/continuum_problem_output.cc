@@ -209,7 +209,9 @@ namespace slump::fem
                   ? linear.direct_package
                   : std::string("fgmres"));
     summary.set("nonlinear_method",
-                NonlinearSolverParameters::name(nonlinear.method));
+                nonlinear.method == NonlinearSolverParameters::Method::newton
+                  ? "newton"
+                  : "picard");
     summary.set("nonlinear_iterations",
                 (unsigned long)state.nonlinear_iterations);
     summary.set("linear_iterations", (unsigned long)state.linear_iterations);

@@ -56,10 +56,9 @@ namespace slump::fem
       = material.is_nonlinear() || equations.convection;
     VectorType trial(owned_partitioning, comm), base(owned_partitioning, comm);
     AndersonAcceleration<VectorType> anderson(
-      nonlinear.picard_anderson_depth());
-    // Newton-Picard: set once a Newton step of this time step has been
-    // shortened by the line search.
-    bool newton_given_up = false;
+      nonlinear.method == NonlinearSolverParameters::Method::picard
+        ? nonlinear.anderson_depth
+        : 0);
 
     double residual = 0., tolerance = 0., scaled_tolerance = 0.;
     double previous_residual = 0., previous_forcing = 0.;
@@ -69,7 +68,7 @@ namespace slump::fem
     for (unsigned int k = 0;; ++k)
     {
       const bool use_newton
-        = nonlinear.uses_newton() && !newton_given_up
+        = nonlinear.method == NonlinearSolverParameters::Method::newton
           && (k > 0 || nonlinear.newton_switch_tolerance >= 1.)
           && (k == 0
               || residual <= nonlinear.newton_switch_tolerance
@@ -157,15 +156,6 @@ namespace slump::fem
       // phase, a reinitialisation say, they are not).
       if (record.anderson_columns > 0 && residual > record.residual)
         anderson.reset();
-      // Newton-Picard: a Newton step cut short says the linear model does
-      // not hold over it (the yield surface, the cap or P = 0 is crossed,
-      // or a rate-independent region lets the step overshoot); Picard,
-      // slower but steady there, finishes the time step.
-      if (use_newton && record.step_length < 1.
-          && record.step_length <= nonlinear.picard_below_step_length
-          && nonlinear.method
-               == NonlinearSolverParameters::Method::newton_picard)
-        newton_given_up = true;
       stats.history.push_back(record);
     }
 

@@ -12,21 +12,10 @@ namespace slump::fem
     prm.enter_subsection("Nonlinear solver");
     prm.declare_entry("Method",
                       "newton",
-                      Patterns::Selection("picard|newton|newton-picard"),
+                      Patterns::Selection("picard|newton"),
                       "picard: lagged viscosity (and Oseen convection); "
                       "newton: with the derivatives of eta w.r.t. strain "
-                      "rate and pressure, SPD-stabilised (SPD safety "
-                      "factor), with line search; newton-picard: Newton "
-                      "steps until the line search shortens one to 'Picard "
-                      "below step length' or less, then Picard with "
-                      "Anderson acceleration for the rest of the time step. "
-                      "Where the law is rate-independent (the granular "
-                      "surface layer, P -> 0; a creeping plastic region) "
-                      "Picard contracts by eta / (rho a0 h^2 + eta) an "
-                      "iteration, ever more slowly on finer meshes, while "
-                      "Newton's tangent there is the inertia alone and its "
-                      "full step overshoots where the yield surface moves "
-                      "(doc/column.md, 'Newton-Picard').");
+                      "rate and pressure, SPD-stabilised, with line search.");
     prm.declare_entry("Maximum iterations",
                       "50",
                       Patterns::Integer(1),
@@ -72,26 +61,13 @@ namespace slump::fem
       "Anderson depth",
       "0",
       Patterns::Integer(0, 20),
-      "Anderson acceleration of the Picard iteration (Walker & Ni 2011; with "
-      "Method = newton-picard, of its Picard part): the "
+      "Anderson acceleration of the Picard iteration (Walker & Ni 2011): the "
       "next iterate mixes the last Picard solutions with the weights that "
       "minimise the l2 norm of the combined correction, over this many "
       "earlier corrections of the same step (0: plain Picard). For a "
       "yield-stress law the plain Picard iteration contracts at a rate "
       "close to 1 where the material has yielded (the stress hardly "
       "changes with the strain rate there).");
-    prm.declare_entry(
-      "Picard below step length",
-      "0.125",
-      Patterns::Double(0., 1.),
-      "With Method = newton-picard: a Newton step that the line search "
-      "accepts at this length or shorter hands the rest of the time step to "
-      "Picard. Steps halved once or twice are Newton's damped phase (the "
-      "onset of the collapse: 0.25-0.5, then full steps and fast "
-      "convergence); steps cut to 1/8 and below, one after the other, are a "
-      "Newton direction that the law does not follow (a moving yield "
-      "surface, level 6: alpha = 0.02-0.12 for 10-15 iterations). 1: the "
-      "first shortened step.");
     prm.declare_entry("Maximum line search steps",
                       "8",
                       Patterns::Integer(0),
@@ -126,27 +102,10 @@ namespace slump::fem
     prm.leave_subsection();
   }
 
-  const char *NonlinearSolverParameters::name(const Method method)
-  {
-    switch (method)
-    {
-      case Method::picard:
-        return "picard";
-      case Method::newton:
-        return "newton";
-      case Method::newton_picard:
-        return "newton-picard";
-    }
-    return "";
-  }
-
   void NonlinearSolverParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Nonlinear solver");
-    const std::string m = prm.get("Method");
-    method              = m == "picard"   ? Method::picard
-                          : m == "newton" ? Method::newton
-                                          : Method::newton_picard;
+    method = prm.get("Method") == "picard" ? Method::picard : Method::newton;
     maximum_iterations        = prm.get_integer("Maximum iterations");
     relative_tolerance        = prm.get_double("Relative tolerance");
     absolute_tolerance        = prm.get_double("Absolute tolerance");
@@ -155,7 +114,6 @@ namespace slump::fem
     line_search               = prm.get_bool("Line search");
     maximum_line_search_steps = prm.get_integer("Maximum line search steps");
     anderson_depth            = prm.get_integer("Anderson depth");
-    picard_below_step_length  = prm.get_double("Picard below step length");
     {
       const std::string v = prm.get("SPD safety factor");
       if (v == "auto")

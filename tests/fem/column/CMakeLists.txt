@@ -122,21 +122,6 @@ column_check(mpi2_converged column_mpi2_t1 converged ${_col_out}/mpi2_t1)
 column_check(cohesive_converged column_cohesive converged
   ${_col_out}/cohesive)
 
-# 5c. Newton-Picard (Newton steps, Picard once the line search cuts one to
-#     1/8) converges every step of the reference case to t = 1 (level 4)
-#     and gives the runout of the default Picard iteration to 1e-3: both
-#     solve each step to the same tolerance, which moves the front at t = 5
-#     by less than 1e-3 against a 1e-6 reference (doc/column.md, the
-#     nonlinear tolerance study).
-column_run(newton_picard_t1 column_collapse.prm
-  --set "Time stepping/End time=1"
-  --set "Nonlinear solver/Method=newton-picard"
-  --set "Nonlinear solver/SPD safety factor=0.9")
-column_check(newton_picard_runout "column_serial_t1;column_newton_picard_t1"
-  compare ${_col_out}/serial_t1 ${_col_out}/newton_picard_t1 1e-3)
-column_check(newton_picard_converged column_newton_picard_t1 converged
-  ${_col_out}/newton_picard_t1)
-
 # 6. Checkpoint/restart on the reference case to t = 1 with a checkpoint
 #    every 10 steps: killed (SIGKILL) after its second checkpoint and
 #    resumed, the run ends with the runout of the uninterrupted run to 1e-8;

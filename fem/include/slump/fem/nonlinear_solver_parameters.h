@@ -12,10 +12,7 @@
 //           yield-stress law makes the viscous block indefinite; as in
 //           ASPECT it is scaled by alpha <= 1 so that the tangent viscosity
 //           eta + alpha gamma_dot d eta/d gamma_dot stays >= (1 - safety)
-//           eta. A backtracking line search on |R| globalises the step;
-//   Newton-Picard: Newton steps until the line search shortens one to
-//           'Picard below step length' or less, then Picard (with Anderson
-//           acceleration) for the rest of the time step.
+//           eta. A backtracking line search on |R| globalises the step.
 // The iteration stops when |R| <= max(absolute tolerance, relative
 // tolerance max(|R_0|, |L|)), with R_0 the residual of the initial guess
 // and L the load vector (rho g + f, v) + <t, v>, and (by default) when the
@@ -34,22 +31,8 @@ namespace slump::fem
     enum class Method
     {
       picard,
-      newton,
-      newton_picard
+      newton
     };
-    /// The name of the method as the parameter file writes it.
-    static const char *name(Method method);
-    /// Newton linearisations at all (newton or newton-picard).
-    bool uses_newton() const
-    {
-      return method != Method::picard;
-    }
-    /// Picard iterations mixed by Anderson acceleration (picard, or the
-    /// Picard part of newton-picard).
-    unsigned int picard_anderson_depth() const
-    {
-      return method == Method::newton ? 0 : anderson_depth;
-    }
     Method       method                    = Method::newton;
     unsigned int maximum_iterations        = 50;
     double       relative_tolerance        = 1e-8;
@@ -59,7 +42,6 @@ namespace slump::fem
     bool         line_search               = true;
     unsigned int maximum_line_search_steps = 8;
     unsigned int anderson_depth            = 0;
-    double       picard_below_step_length  = 0.125;
     double       spd_safety_factor         = -1.; // < 0: auto
     bool         fail_on_non_convergence   = true;
     double       divergence_velocity       = 1e4;
