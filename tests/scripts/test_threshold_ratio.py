@@ -13,18 +13,11 @@ first order. Both to 1e-12.
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                "..", "..", "scripts"))
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
+sys.path.insert(0, here)
 from slump_figures import _threshold_ratio  # noqa: E402
-
-failures = 0
-
-
-def check(condition, message):
-    global failures
-    print(("PASS " if condition else "FAIL ") + message)
-    failures += 0 if condition else 1
-
+from study_check import check  # noqa: E402
 
 vertical = dict(parameter="Column/Column height", threshold="1.25",
                 uncertainty="0.004")
@@ -45,4 +38,3 @@ ratio, _, lc = _threshold_ratio(horizontal, 2.)
 check(abs(ratio - 6.25) < 1e-12 and abs(lc - 0.32) < 1e-15,
       f"horizontal line at H0 = 2: {ratio}, l_c {lc}")
 
-sys.exit(1 if failures else 0)
