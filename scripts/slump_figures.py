@@ -258,7 +258,6 @@ def fig6(out, rows, thresholds=None):
             ax.scatter(*zip(*sel), marker=style["marker"], c=style["color"],
                        label=style["label"], s=18)
     mu = _static_friction(rows[0]) if rows else 0.38
-    summary["mu_s"] = mu
     r0 = (_num(rows[0], "runout_initial") if rows else None) or 2.
     lmax = max([p[0] for p in pts] + [0.3]) * 1.1
     _plot_theory(ax, theory_csv("map", mu_s=mu, width=r0,
