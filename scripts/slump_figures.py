@@ -542,12 +542,13 @@ def threshold_levels(out, rows, thresholds=None):
             cell[int(level)] = h
     points = [p for p in map(_column_point, _done(rows)) if p]
     vertical = not any(map(_bisects_cohesion, thresholds or []))
+    # What the line holds fixed: l_c on the vertical line, H0 on the other.
+    fixed = (points[0][0] if vertical else points[0][1]) if points else None
     pts, lc = [], None
     for t in thresholds or []:
         level = _num(t, "Mesh refinement/Maximum level")
-        if level is None or "error" in t or int(level) not in cell or not points:
+        if level is None or "error" in t or int(level) not in cell or not fixed:
             continue
-        fixed = points[0][0] if vertical else points[0][1]
         value, uncertainty, lc = _threshold_ratio(t, fixed)
         pts.append((int(level), cell[int(level)], value, uncertainty))
     pts.sort()
@@ -610,9 +611,8 @@ def threshold_convergence(summaries, out):
     by Eq. 3 at its mu_s, from the threshold_levels.json of each study
     (summaries: [(label, summary)]), with the invariant law's log spiral
     and planar wedge of each mu_s as marks at h = 0 and the first-order
-    extrapolations dotted. Writes threshold_convergence.png and
-    threshold_convergence.md (the table of every value); returns the
-    path of the figure."""
+    extrapolations dotted. Writes threshold_convergence.png; returns its
+    path and the Markdown table of every value."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     table = ["| line | mu_s | " + " | ".join(
         f"level {l}" for l in (4, 5, 6, 7)) + " | first order to h = 0 | "
@@ -652,9 +652,7 @@ def threshold_convergence(summaries, out):
                   "invariant log spiral (-), wedge (x)", fontsize=8)
     ax.set_ylabel(r"$H_c / H_c^{\mathrm{Eq.\,3}}$")
     ax.legend(fontsize=7)
-    with open(os.path.join(out, "threshold_convergence.md"), "w") as f:
-        f.write("\n".join(table) + "\n")
-    return _save(fig, out, "threshold_convergence.png")
+    return _save(fig, out, "threshold_convergence.png"), "\n".join(table) + "\n"
 
 
 def _rupture_key(threshold, window):

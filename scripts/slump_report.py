@@ -224,14 +224,12 @@ class Report:
                      f"wedge: {s['H_c_invariant_over_l_c']:.3f}", note)
         if not summaries:
             return
-        slump_figures.threshold_convergence(summaries, self.fig_dir)
-        rel = os.path.relpath(os.path.join(self.fig_dir,
-                                           "threshold_convergence.png"),
-                              os.path.dirname(self.out))
+        path, table = slump_figures.threshold_convergence(summaries,
+                                                          self.fig_dir)
+        rel = os.path.relpath(path, os.path.dirname(self.out))
         self.sections.append(
             "**The threshold against the mesh** (H_c/l_c per finest level)\n\n"
-            + open(os.path.join(self.fig_dir, "threshold_convergence.md")).read()
-            + f"\n![threshold against the mesh, every line]({rel})\n")
+            + table + f"\n![threshold against the mesh, every line]({rel})\n")
 
     # ----------------------------------------------------------- discrete
     def discrete(self):
