@@ -13,7 +13,9 @@
 //     balance of the blocks.
 // The variants are interleaved over rounds and each figure is the best
 // round (medians over steps for the settled packing), so that a shared
-// machine's noise hits all of them alike; the load average is printed.
+// machine's noise hits all of them alike; the load average is printed,
+// and the round trip of a cache line between two threads, which decides
+// whether two threads pay on a virtual machine.
 //
 //   benchmark_dem_nsgs [N_DISKS] [SETTLE_TIME_S] [MEASURED_STEPS] [PACKING]
 //                      [STRIPS]
@@ -30,11 +32,13 @@
 #include <slump/dem/simulation.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace slump::dem;
@@ -62,6 +66,61 @@ namespace
     char text[64];
     std::snprintf(text, sizeof(text), "load average %.2f %.2f %.2f", a, b, c);
     return text;
+  }
+
+  // The round trip of a cache line between two threads: one writes an odd
+  // count, the other answers with the next even one, 100,000 times; the
+  // best of 5 such runs, ns. What a two-thread sweep pays per exchange (a
+  // claim, a phase barrier, a body of an interface): on a virtual machine
+  // it depends on where the host puts the two virtual cores (80-100 ns in
+  // one placement and 290-420 ns in another on the Zen 5 machine of
+  // doc/dem.md), and with it whether two threads pay.
+  double core_round_trip_ns()
+  {
+    struct alignas(64) Line
+    {
+      std::atomic<long> count{0};
+    };
+    const long n    = 100000;
+    double     best = 1e30;
+    for (unsigned run = 0; run < 5; ++run)
+    {
+      Line        line;
+      std::thread other(
+        [&]
+        {
+          for (long i = 1; i <= n; ++i)
+          {
+            while (line.count.load(std::memory_order_acquire) != 2 * i - 1)
+            {
+            }
+            line.count.store(2 * i, std::memory_order_release);
+          }
+        });
+      const auto t0 = Clock::now();
+      for (long i = 1; i <= n; ++i)
+      {
+        line.count.store(2 * i - 1, std::memory_order_release);
+        while (line.count.load(std::memory_order_acquire) != 2 * i)
+        {
+        }
+      }
+      best = std::min(best, 1e9 * since(t0) / n);
+      other.join();
+    }
+    return best;
+  }
+
+  /// The load average and the core-to-core round trip, for the figures
+  /// printed before them.
+  std::string machine_state()
+  {
+    char text[48];
+    std::snprintf(text,
+                  sizeof(text),
+                  ", core-to-core round trip %.0f ns",
+                  core_round_trip_ns());
+    return load_average() + text;
   }
 
   std::string processor()
@@ -278,7 +337,7 @@ main(int argc, char **argv)
                 : (kernel_available(Kernel::avx2)
                      ? "; AVX-512 not measurable here"
                      : "; AVX2 and AVX-512 not measurable here"));
-  std::printf("start: %s\n", load_average().c_str());
+  std::printf("start: %s\n", machine_state().c_str());
 
   RainBoxParameters box;
   box.n_disks = n;
@@ -356,7 +415,7 @@ main(int argc, char **argv)
                 f.sweeps / f.steps,
                 sim.last_step().contacts);
   }
-  std::printf("  (%s)\n", load_average().c_str());
+  std::printf("  (%s)\n", machine_state().c_str());
 
   // The NSGS loop alone.
   const ContactSet     problem = sim.contacts();
@@ -407,7 +466,7 @@ main(int argc, char **argv)
                   1e6 * short_blocks(problem, slots, v.kernel, 300));
     std::printf(")\n");
   }
-  std::printf("  (%s)\n", load_average().c_str());
+  std::printf("  (%s)\n", machine_state().c_str());
 
   // The partitions of the disks into strips (a rough-list rebuild each):
   // the spatial one into 2, 4, 8 and 16 strips and METIS's into the default
@@ -496,7 +555,7 @@ main(int argc, char **argv)
                     1e6 * c.best[k + 1],
                     c.best[k] / c.best[k + 1]);
     }
-    std::printf("  (%s)\n", load_average().c_str());
+    std::printf("  (%s)\n", machine_state().c_str());
     sim.parameters().solver.partition = Partition::spatial;
     sim.parameters().solver.strips    = p.solver.strips;
   }
@@ -525,6 +584,6 @@ main(int argc, char **argv)
                 1e6 * (t2 - t1),
                 100. * (t2 - t1) * scalar_rate / problem.size());
   }
-  std::printf("end: %s\n", load_average().c_str());
+  std::printf("end: %s\n", machine_state().c_str());
   return 0;
 }
