@@ -69,43 +69,52 @@ namespace
   }
 
   // The round trip of a cache line between two threads: one writes an odd
-  // count, the other answers with the next even one, 100,000 times; the
-  // best of 5 such runs, ns. What a two-thread sweep pays per exchange (a
-  // claim, a phase barrier, a body of an interface): on a virtual machine
-  // it depends on where the host puts the two virtual cores (80-100 ns in
-  // one placement and 290-420 ns in another on the Zen 5 machine of
-  // doc/dem.md), and with it whether two threads pay.
+  // count, the other answers with the next even one, for 20 ms; the best
+  // of 5 such runs, ns per round trip. What a two-thread sweep pays per
+  // exchange (a claim, a phase barrier, a body of an interface): on a
+  // virtual machine it depends on where the host puts the two virtual
+  // cores (80-100 ns in one placement and 290-420 ns in another on the
+  // Zen 5 machine of doc/dem.md), and with it whether two threads pay.
+  // With one core (or another process on the second) each exchange waits
+  // for a time slice, and the figure shows it (millions of ns).
   double core_round_trip_ns()
   {
     struct alignas(64) Line
     {
       std::atomic<long> count{0};
     };
-    const long n    = 100000;
-    double     best = 1e30;
+    constexpr long done = -1;
+    double         best = 1e30;
     for (unsigned run = 0; run < 5; ++run)
     {
       Line        line;
       std::thread other(
         [&]
         {
-          for (long i = 1; i <= n; ++i)
+          for (long i = 1;; ++i)
           {
-            while (line.count.load(std::memory_order_acquire) != 2 * i - 1)
+            long c;
+            while ((c = line.count.load(std::memory_order_acquire)) != 2 * i - 1
+                   && c != done)
             {
             }
+            if (c == done)
+              return;
             line.count.store(2 * i, std::memory_order_release);
           }
         });
       const auto t0 = Clock::now();
-      for (long i = 1; i <= n; ++i)
+      long       i  = 1;
+      // (the clock read every 16 round trips, so it adds next to nothing)
+      for (; i % 16 != 1 || since(t0) < 0.02; ++i)
       {
         line.count.store(2 * i - 1, std::memory_order_release);
         while (line.count.load(std::memory_order_acquire) != 2 * i)
         {
         }
       }
-      best = std::min(best, 1e9 * since(t0) / n);
+      best = std::min(best, 1e9 * since(t0) / double(i - 1));
+      line.count.store(done, std::memory_order_release);
       other.join();
     }
     return best;
