@@ -59,8 +59,12 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
-# Ranks yield the core while they wait (the machine may be shared).
-export OMPI_MCA_mpi_yield_when_idle=1
+# Not OMPI_MCA_mpi_yield_when_idle=1: with it every MPI progress call that
+# finds nothing yields the core, and MUMPS polls MPI at every node of its
+# triangular solves, even on one rank: the solves took 3.3x as long (2,587
+# solves of the reference case in 8.95 s against 2.7 s, the run 17.5 s
+# against 10.0 s, on the 2-core Zen 5 machine). Set it in the environment
+# when the machine is oversubscribed and the ranks must not spin.
 
 if [ $with_base = 1 ]; then
   [ -n "$base_tree" ] || base_tree=$(dirname "$here")/slump-base-$base_commit
