@@ -32,6 +32,7 @@ add_library(slump_fem
   source/navier_stokes_assembly.cc
   source/navier_stokes_cell_data.cc
   source/navier_stokes_nonlinear.cc
+  source/primal_dual_stress.cc
   source/navier_stokes_setup.cc
   source/nonlinear_solver_parameters.cc
   source/output.cc

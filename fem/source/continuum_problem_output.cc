@@ -211,6 +211,9 @@ namespace slump::fem
     summary.set("nonlinear_method",
                 nonlinear.method == NonlinearSolverParameters::Method::newton
                   ? "newton"
+                : nonlinear.method
+                    == NonlinearSolverParameters::Method::primal_dual
+                  ? "primal-dual"
                   : "picard");
     summary.set("nonlinear_iterations",
                 (unsigned long)state.nonlinear_iterations);

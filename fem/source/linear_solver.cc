@@ -369,6 +369,43 @@ namespace slump::fem
     reference_rate = last_rate = 0.;
   }
 
+  namespace
+  {
+    // FGMRES with kept factors, given up as soon as its rate so far says
+    // it will not reach the tolerance within the allowed iterations: the
+    // triangular solves of a failing attempt are wasted (a refactorisation
+    // follows), and with a Newton-type linearisation, whose matrix changes
+    // more between iterations than Picard's, most failing attempts show it
+    // after two or three iterations. The prediction assumes the mean rate
+    // of the iterations so far (GMRES's rate grows, so it errs towards
+    // going on).
+    class KeptFactorsControl : public SolverControl
+    {
+    public:
+      KeptFactorsControl(const unsigned int n, const double tolerance)
+          : SolverControl(n, tolerance, false, false)
+      {
+      }
+      State check(const unsigned int step, const double value) override
+      {
+        const State state = SolverControl::check(step, value);
+        if (step == 0)
+          initial = value;
+        if (state != iterate || step < 2 || !(initial > 0.))
+          return state;
+        const double mean_rate = std::pow(value / initial, 1. / step);
+        if (mean_rate >= 1.
+            || step + std::log(tolerance() / value) / std::log(mean_rate)
+                 > max_steps())
+          return failure;
+        return state;
+      }
+
+    private:
+      double initial = 0.;
+    };
+  } // namespace
+
   LinearSolver::Result LinearSolver::solve_direct(const MatrixType &system,
                                                   VectorType       &x,
                                                   const VectorType &b,
@@ -393,10 +430,8 @@ namespace slump::fem
                            : prm.relative_tolerance;
       result.tolerance
         = std::max(rel * b.block(0).l2_norm(), request.absolute_tolerance);
-      SolverControl control(prm.maximum_reuse_iterations,
-                            result.tolerance,
-                            false,
-                            false);
+      KeptFactorsControl control(prm.maximum_reuse_iterations,
+                                 result.tolerance);
       SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
         control,
         SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(

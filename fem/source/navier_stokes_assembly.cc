@@ -16,7 +16,10 @@
 // d gamma_dot = 2 D(u):D(w) / gamma_dot, and d eta / d p times r. The
 // strain-rate term, restricted to the direction D(u), changes the tangent
 // viscosity to eta + alpha gamma_dot eta'_gd; alpha <= 1 keeps it >= (1 -
-// safety) eta (ASPECT's SPD stabilisation).
+// safety) eta (ASPECT's SPD stabilisation). The primal-dual tangent
+// (PrimalDualStress) replaces one D(u) of each pair, symmetrically, by
+// (gamma_dot / 2) Lambda, the strain rate of the kept yield-stress
+// direction: (D(u):D(w)) (D_Lambda:D(v)), averaged with its transpose.
 //
 // assemble_residual() evaluates the state and the material once per
 // quadrature point and keeps them (QuadratureState); assemble_matrix()
@@ -603,8 +606,11 @@ namespace slump::fem
     // added to A:
     //   w eta (delta_cd g.g + g_d[a] g_c[b])
     //   + delta_cd w rho N_a (a0 N_b + u.g[b])                (mass, Oseen)
-    //   [+ w c_strain DG_c[a] DG_d[b] + w rho (grad u)_cd N_a N_b] (Newton)
-    // with g[d][a] = d_d N_a and DG_c[a] = (D(u) grad N_a)_c.
+    //   [+ w c_strain (DG_c[a] DL_d[b] + DL_c[a] DG_d[b]) / 2
+    //    + w rho (grad u)_cd N_a N_b]                              (Newton)
+    // with g[d][a] = d_d N_a, DG_c[a] = (D(u) grad N_a)_c and DL the same
+    // with the strain rate of the yield-stress direction, (gamma_dot / 2)
+    // Lambda for the primal-dual tangent, D(u) itself (DL = DG) for Newton.
     template <int dim, bool newton>
     void add_velocity_blocks(
       const std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>
@@ -612,7 +618,9 @@ namespace slump::fem
       const std::array<double, TaylorHoodReference<dim>::n_u> &N,
       const std::array<double, TaylorHoodReference<dim>::n_u> &m,
       const std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>
-                           &DG,
+        &DG,
+      const std::array<std::array<double, TaylorHoodReference<dim>::n_u>, dim>
+                           &DL,
       const double          we,
       const double          wc,
       const Tensor<2, dim> &wr_grad_u,
@@ -632,7 +640,8 @@ namespace slump::fem
               pg[e]
                 = (c == d ? we * g[e][a] : 0.) + (e == c ? we * g[d][a] : 0.);
             const double pm = c == d ? N[a] : 0.;
-            const double pd = newton ? wc * DG[c][a] : 0.;
+            const double pd = newton ? 0.5 * wc * DG[c][a] : 0.;
+            const double pl = newton ? 0.5 * wc * DL[c][a] : 0.;
             const double pn = newton ? wr_grad_u[c][d] * N[a] : 0.;
             for (unsigned int b = 0; b < nu; ++b)
             {
@@ -640,7 +649,7 @@ namespace slump::fem
               for (unsigned int e = 0; e < dim; ++e)
                 v += pg[e] * g[e][b];
               if (newton)
-                v += pd * DG[d][b] + pn * N[b];
+                v += pd * DL[d][b] + pl * DG[d][b] + pn * N[b];
               row[b] += v;
             }
           }
@@ -700,10 +709,14 @@ namespace slump::fem
     };
 
     // What the linearisation of one assembly adds at a quadrature point.
-    struct PointMatrixOptions
+    template <int dim> struct PointMatrixOptions
     {
       bool   newton, schur, laplace, convect;
       double a0, spd_safety;
+      /// The yield-stress directions of the primal-dual tangent (null:
+      /// Newton's, n = 2 D(u) / gamma_dot).
+      const std::array<SymmetricTensor<2, dim>, TaylorHoodReference<dim>::n_q>
+        *directions = nullptr;
     };
 
     // The contribution of quadrature point q (state s) to the blocks: the
@@ -714,7 +727,7 @@ namespace slump::fem
                           const CellGeometry<dim>                    &geometry,
                           const unsigned int                          q,
                           const typename QuadratureState<dim>::Point &s,
-                          const PointMatrixOptions                   &o,
+                          const PointMatrixOptions<dim>              &o,
                           LocalBlocks<dim>                           &blocks)
     {
       constexpr unsigned int        nu = TaylorHoodReference<dim>::n_u;
@@ -741,8 +754,12 @@ namespace slump::fem
         }
         c_pressure = 2. * s.eta_pressure;
       }
+      // The strain rate of the yield-stress direction in the tangent.
+      SymmetricTensor<2, dim> DLambda = D;
+      if (o.directions)
+        DLambda = (0.5 * std::sqrt(2. * (D * D))) * (*o.directions)[q];
       std::array<double, nu>                  m;
-      std::array<std::array<double, nu>, dim> DG;
+      std::array<std::array<double, nu>, dim> DG, DL;
       for (unsigned int b = 0; b < nu; ++b)
       {
         double ug = 0.;
@@ -753,10 +770,14 @@ namespace slump::fem
         if (o.newton)
           for (unsigned int cc = 0; cc < dim; ++cc)
           {
-            double x = 0.;
+            double x = 0., y = 0.;
             for (unsigned int d = 0; d < dim; ++d)
+            {
               x += D[cc][d] * g[d][b];
+              y += DLambda[cc][d] * g[d][b];
+            }
             DG[cc][b] = x;
+            DL[cc][b] = y;
           }
       }
       if (o.newton)
@@ -764,6 +785,7 @@ namespace slump::fem
                                        N,
                                        m,
                                        DG,
+                                       DL,
                                        w * s.eta,
                                        w * c_strain,
                                        o.convect ? wr * s.grad_u
@@ -771,7 +793,7 @@ namespace slump::fem
                                        blocks.A.data());
       else
         add_velocity_blocks<dim, false>(
-          g, N, m, DG, w * s.eta, 0., Tensor<2, dim>(), blocks.A.data());
+          g, N, m, DG, DG, w * s.eta, 0., Tensor<2, dim>(), blocks.A.data());
 
       for (unsigned int cc = 0; cc < dim; ++cc)
         for (unsigned int a = 0; a < nu; ++a)
@@ -842,13 +864,13 @@ namespace slump::fem
   {
     TimerOutput::Scope t(timer, "assembly: matrix");
     AssertThrow(state.valid, ExcInternalError());
-    using R                    = TaylorHoodReference<dim>;
-    using Scatter              = typename CellAssemblyData<dim>::Scatter;
-    constexpr unsigned int nq  = R::n_q;
-    constexpr unsigned int ndc = R::n_dc;
-    const R               &ref = reference;
-    PointMatrixOptions     o;
-    o.newton     = linearisation == Linearisation::newton;
+    using R                     = TaylorHoodReference<dim>;
+    using Scatter               = typename CellAssemblyData<dim>::Scatter;
+    constexpr unsigned int  nq  = R::n_q;
+    constexpr unsigned int  ndc = R::n_dc;
+    const R                &ref = reference;
+    PointMatrixOptions<dim> o;
+    o.newton     = linearisation != Linearisation::picard;
     o.schur      = linear_solver.needs_pressure_matrices();
     o.laplace    = o.schur && !td.steady;
     o.convect    = equations.convection;
@@ -893,6 +915,9 @@ namespace slump::fem
       const auto &st = state.cells[ci];
       geometry.reinit(c, ref, fe_values);
       blocks.clear(o.schur, o.laplace);
+      o.directions = linearisation == Linearisation::primal_dual
+                       ? &dual_stress.cell(ci)
+                       : nullptr;
       for (unsigned int q = 0; q < nq; ++q)
         add_point_matrix<dim>(ref, geometry, q, st[q], o, blocks);
       blocks.copy_to_matrix(ref);

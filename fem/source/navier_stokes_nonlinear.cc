@@ -67,8 +67,11 @@ namespace slump::fem
     assembly_timer.stop();
     for (unsigned int k = 0;; ++k)
     {
+      const bool primal_dual
+        = nonlinear.method == NonlinearSolverParameters::Method::primal_dual;
       const bool use_newton
-        = nonlinear.method == NonlinearSolverParameters::Method::newton
+        = (nonlinear.method == NonlinearSolverParameters::Method::newton
+           || primal_dual)
           && (k > 0 || nonlinear.newton_switch_tolerance >= 1.)
           && (k == 0
               || residual <= nonlinear.newton_switch_tolerance
@@ -123,10 +126,19 @@ namespace slump::fem
         break;
       }
 
+      const bool use_primal_dual = use_newton && primal_dual;
       assembly_timer.start();
+      // Every time step starts from Lambda = 0 (a Picard step): the
+      // directions are then a function of the step's solution alone, so a
+      // run resumed from a checkpoint repeats the uninterrupted one.
+      if (primal_dual && k == 0)
+        dual_stress.reset(state.cells.size());
       assemble_matrix(td,
-                      use_newton ? Linearisation::newton
-                                 : Linearisation::picard);
+                      use_primal_dual ? Linearisation::primal_dual
+                      : use_newton    ? Linearisation::newton
+                                      : Linearisation::picard);
+      if (use_primal_dual)
+        dual_stress.keep_linearisation_point(state);
       assembly_timer.stop();
       solve_timer.start();
       solve_linearisation(td,
@@ -150,6 +162,8 @@ namespace slump::fem
                        record,
                        assembly_timer,
                        use_newton ? nullptr : &anderson);
+      if (use_primal_dual)
+        dual_stress.update(state, record.step_length);
       // Restarted Anderson acceleration: a mixed iterate that raised the
       // residual ends the history (the mixing extrapolates the corrections
       // only while they are in their linear regime; after a jump of the

@@ -12,10 +12,16 @@ namespace slump::fem
     prm.enter_subsection("Nonlinear solver");
     prm.declare_entry("Method",
                       "newton",
-                      Patterns::Selection("picard|newton"),
+                      Patterns::Selection("picard|newton|primal-dual"),
                       "picard: lagged viscosity (and Oseen convection); "
                       "newton: with the derivatives of eta w.r.t. strain "
-                      "rate and pressure, SPD-stabilised, with line search.");
+                      "rate and pressure, SPD-stabilised, with line search; "
+                      "primal-dual: Newton whose yield-stress direction "
+                      "Lambda is an unknown of its own at every quadrature "
+                      "point (tangent (Y / gamma_dot)(I - sym(Lambda (x) n)) "
+                      "instead of the exact, singular (Y / gamma_dot)(I - n "
+                      "(x) n); Chan, Golub & Mulet 1999), started from a "
+                      "Picard step where no direction is known.");
     prm.declare_entry("Maximum iterations",
                       "50",
                       Patterns::Integer(1),
@@ -105,7 +111,12 @@ namespace slump::fem
   void NonlinearSolverParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Nonlinear solver");
-    method = prm.get("Method") == "picard" ? Method::picard : Method::newton;
+    {
+      const std::string m = prm.get("Method");
+      method              = m == "picard"   ? Method::picard
+                            : m == "newton" ? Method::newton
+                                            : Method::primal_dual;
+    }
     maximum_iterations        = prm.get_integer("Maximum iterations");
     relative_tolerance        = prm.get_double("Relative tolerance");
     absolute_tolerance        = prm.get_double("Absolute tolerance");

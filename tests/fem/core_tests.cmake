@@ -85,6 +85,9 @@ fem_check(bagnold_3d REQUIRES bagnold_3d
 fem_run(bagnold_yield)
 fem_check(bagnold_yield REQUIRES bagnold_yield
   ARGS bagnold_yield ${FEM_TEST_OUTPUT}/bagnold_yield)
+fem_run(bagnold_yield_primal_dual)
+fem_check(bagnold_yield_primal_dual REQUIRES bagnold_yield_primal_dual
+  ARGS bagnold_yield ${FEM_TEST_OUTPUT}/bagnold_yield_primal_dual)
 fem_run(bagnold_stop)
 fem_check(bagnold_stop REQUIRES bagnold_stop
   ARGS creep ${FEM_TEST_OUTPUT}/bagnold_stop)

@@ -39,6 +39,7 @@
 #include <slump/fem/material_model.h>
 #include <slump/fem/navier_stokes_cell_data.h>
 #include <slump/fem/nonlinear_solver_parameters.h>
+#include <slump/fem/primal_dual_stress.h>
 #include <slump/fem/time_stepping.h>
 #include <slump/fem/types.h>
 
@@ -186,7 +187,8 @@ namespace slump::fem
     {
       residual_only,
       picard,
-      newton
+      newton,
+      primal_dual
     };
 
     /// Assemble the residual R(U) and the load vector, keeping the state
@@ -302,5 +304,8 @@ namespace slump::fem
     const TaylorHoodReference<dim> reference;
     CellAssemblyData<dim>          cell_data;
     QuadratureState<dim>           state;
+    /// The stress directions of the primal-dual iteration (within a time
+    /// step).
+    PrimalDualStress<dim> dual_stress;
   };
 } // namespace slump::fem

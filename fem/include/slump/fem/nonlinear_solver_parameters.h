@@ -13,6 +13,10 @@
 //           ASPECT it is scaled by alpha <= 1 so that the tangent viscosity
 //           eta + alpha gamma_dot d eta/d gamma_dot stays >= (1 - safety)
 //           eta. A backtracking line search on |R| globalises the step.
+//   primal-dual: Newton with the direction of the yield stress as an
+//           unknown of its own at each quadrature point (PrimalDualStress):
+//           the tangent (Y / gamma_dot)(I - sym(Lambda (x) n)) instead of
+//           the exact (Y / gamma_dot)(I - n (x) n).
 // The iteration stops when |R| <= max(absolute tolerance, relative
 // tolerance max(|R_0|, |L|)), with R_0 the residual of the initial guess
 // and L the load vector (rho g + f, v) + <t, v>, and (by default) when the
@@ -31,7 +35,8 @@ namespace slump::fem
     enum class Method
     {
       picard,
-      newton
+      newton,
+      primal_dual
     };
     Method       method                    = Method::newton;
     unsigned int maximum_iterations        = 50;
