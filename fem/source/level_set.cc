@@ -589,6 +589,27 @@ namespace slump
       const unsigned int           dofs_per_cell = fe.n_dofs_per_cell();
       Vector<double>               values(dofs_per_cell);
       std::vector<InterfaceSample> samples;
+      // phi_h and its reference gradient at xi, all shape functions in one
+      // evaluation of the tensor-product basis (FE_Q numbers its shape
+      // functions as its polynomial space does).
+      const auto                 &basis = fe.get_poly_space();
+      std::vector<double>         N(dofs_per_cell);
+      std::vector<Tensor<1, dim>> dN(dofs_per_cell);
+      std::vector<Tensor<2, dim>> d2N;
+      std::vector<Tensor<3, dim>> d3N;
+      std::vector<Tensor<4, dim>> d4N;
+      const auto evaluate = [&](const Point<dim> &xi, Tensor<1, dim> &grad_ref)
+      {
+        basis.evaluate(xi, N, dN, d2N, d3N, d4N);
+        double phi = 0.;
+        grad_ref   = Tensor<1, dim>();
+        for (unsigned int k = 0; k < dofs_per_cell; ++k)
+        {
+          phi += values[k] * N[k];
+          grad_ref += values[k] * dN[k];
+        }
+        return phi;
+      };
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
         {
@@ -610,15 +631,10 @@ namespace slump
             bool           converged = false, inside = true;
             for (unsigned int it = 0; it < 20 && inside; ++it)
             {
-              double         phi = 0.;
               Tensor<1, dim> grad_ref;
-              for (unsigned int k = 0; k < dofs_per_cell; ++k)
-              {
-                phi += values[k] * fe.shape_value(k, xi);
-                grad_ref += values[k] * fe.shape_grad(k, xi);
-              }
-              gradient        = transpose(map.J_inverse) * grad_ref;
-              const double g2 = gradient.norm_square();
+              const double   phi = evaluate(xi, grad_ref);
+              gradient           = transpose(map.J_inverse) * grad_ref;
+              const double g2    = gradient.norm_square();
               if (g2 < 1e-24)
                 break;
               Tensor<1, dim> dx = -phi / g2 * gradient;
@@ -638,8 +654,7 @@ namespace slump
               continue;
             // Normal at the converged point.
             Tensor<1, dim> grad_ref;
-            for (unsigned int k = 0; k < dofs_per_cell; ++k)
-              grad_ref += values[k] * fe.shape_grad(k, xi);
+            evaluate(xi, grad_ref);
             gradient = transpose(map.J_inverse) * grad_ref;
             InterfaceSample sample;
             sample.point  = map.to_real(xi);
