@@ -754,8 +754,9 @@ namespace slump::fem
         }
         c_pressure = 2. * s.eta_pressure;
       }
-      // The strain rate of the yield-stress direction in the tangent.
-      SymmetricTensor<2, dim> DLambda = D;
+      // The strain rate of the yield-stress direction in the tangent
+      // (Newton's: D itself, DL = DG).
+      SymmetricTensor<2, dim> DLambda;
       if (o.directions)
         DLambda = (0.5 * std::sqrt(2. * (D * D))) * (*o.directions)[q];
       std::array<double, nu>                  m;
@@ -774,7 +775,8 @@ namespace slump::fem
             for (unsigned int d = 0; d < dim; ++d)
             {
               x += D[cc][d] * g[d][b];
-              y += DLambda[cc][d] * g[d][b];
+              if (o.directions)
+                y += DLambda[cc][d] * g[d][b];
             }
             DG[cc][b] = x;
             DL[cc][b] = y;
@@ -785,7 +787,7 @@ namespace slump::fem
                                        N,
                                        m,
                                        DG,
-                                       DL,
+                                       o.directions ? DL : DG,
                                        w * s.eta,
                                        w * c_strain,
                                        o.convect ? wr * s.grad_u

@@ -159,7 +159,6 @@ namespace slump::fem
     cell_data.reinit(
       dof_handler, zero_constraints, system_matrix, current, system_rhs);
     state.valid = false;
-    dual_stress.reset(0);
 
     std::vector<std::vector<bool>> modes;
     DoFTools::extract_constant_modes(dof_handler,

@@ -20,8 +20,8 @@ namespace slump::fem
                       "Lambda is an unknown of its own at every quadrature "
                       "point (tangent (Y / gamma_dot)(I - sym(Lambda (x) n)) "
                       "instead of the exact, singular (Y / gamma_dot)(I - n "
-                      "(x) n); Chan, Golub & Mulet 1999), started from a "
-                      "Picard step where no direction is known.");
+                      "(x) n); Chan, Golub & Mulet 1999), every time step "
+                      "started from a Picard step (Lambda = 0).");
     prm.declare_entry("Maximum iterations",
                       "50",
                       Patterns::Integer(1),
