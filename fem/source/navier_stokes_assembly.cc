@@ -740,10 +740,10 @@ namespace slump::fem
       const SymmetricTensor<2, dim> D  = symmetrize(s.grad_u);
 
       // Newton coefficients of the viscous term.
-      double c_strain = 0., c_pressure = 0.;
+      double       c_strain = 0., c_pressure = 0.;
+      const double gd = o.newton ? std::sqrt(2. * (D * D)) : 0.;
       if (o.newton)
       {
-        const double gd = std::sqrt(2. * (D * D));
         const double de = s.eta_strain_rate;
         if (gd > 0. && de != 0.)
         {
@@ -758,7 +758,7 @@ namespace slump::fem
       // (Newton's: D itself, DL = DG).
       SymmetricTensor<2, dim> DLambda;
       if (o.directions)
-        DLambda = (0.5 * std::sqrt(2. * (D * D))) * (*o.directions)[q];
+        DLambda = (0.5 * gd) * (*o.directions)[q];
       std::array<double, nu>                  m;
       std::array<std::array<double, nu>, dim> DG, DL;
       for (unsigned int b = 0; b < nu; ++b)

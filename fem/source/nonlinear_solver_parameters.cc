@@ -54,7 +54,8 @@ namespace slump::fem
     prm.declare_entry("Newton switch tolerance",
                       "1",
                       Patterns::Double(0.),
-                      "With Method = newton, take Picard steps until "
+                      "With Method = newton or primal-dual, take Picard "
+                      "steps until "
                       "|R| / |R_0| falls below this (1: Newton from the "
                       "first iteration; the first one is a Picard step "
                       "anyway when the initial guess is at rest).");
