@@ -121,6 +121,25 @@ namespace slump
         result.capped                     = eta_p >= maximum_viscosity;
         break;
       }
+      case Cap::smooth:
+      {
+        // eta = a / sqrt(1 + (a / eta_max)^2) with a = max(eta_p, eta_min):
+        // the 2-norm of (1/a, 1/eta_max) instead of Eq. 10's max norm, so
+        // d eta / d a = (eta / a)^3 is continuous across the cap.
+        result.floored   = eta_p <= minimum_viscosity;
+        const double a   = result.floored ? minimum_viscosity : eta_p;
+        const double r   = a / maximum_viscosity;
+        result.viscosity = a / std::sqrt(1. + r * r);
+        if (!result.floored)
+        {
+          const double ratio                = result.viscosity / a;
+          const double chain                = ratio * ratio * ratio;
+          result.derivative_wrt_strain_rate = chain * deta_p_dgd;
+          result.derivative_wrt_pressure    = chain * deta_p_dp;
+        }
+        result.capped = eta_p >= maximum_viscosity;
+        break;
+      }
     }
     return result;
   }
@@ -192,10 +211,17 @@ namespace slump
                       "choice at gamma_dot = 0 (> 0).");
     prm.declare_entry("Viscosity cap",
                       "minimum",
-                      Selection("minimum|harmonic"),
+                      Selection("minimum|harmonic|smooth"),
                       "minimum: eta = min(max(eta_p, eta_min), eta_max), the "
                       "paper's Eq. 10; harmonic: eta = 1/(1/(eta_p + eta_min) "
-                      "+ 1/eta_max), smooth (continuous derivative).");
+                      "+ 1/eta_max), smooth (continuous derivative), the "
+                      "Bingham form (eta_min added, not a floor); smooth: "
+                      "eta = a / sqrt(1 + (a/eta_max)^2), a = max(eta_p, "
+                      "eta_min): Eq. 10 with the kink of its cap rounded "
+                      "(within 1 % of it wherever a/eta_max is below 0.14 "
+                      "or above 7), so that Newton-type iterations do not "
+                      "stall where the material starts to yield (the "
+                      "reference column at finest level 7).");
     prm.declare_entry(
       "Strength without pressure",
       "cohesion",
@@ -263,8 +289,11 @@ namespace slump
     }
     else
       minimum_viscosity = std::sqrt(std::pow(grain_diameter, 3));
-    minimum_strain_rate = prm.get_double("Minimum strain rate");
-    cap = prm.get("Viscosity cap") == "harmonic" ? Cap::harmonic : Cap::minimum;
+    minimum_strain_rate        = prm.get_double("Minimum strain rate");
+    const std::string cap_name = prm.get("Viscosity cap");
+    cap                        = cap_name == "harmonic" ? Cap::harmonic
+                                 : cap_name == "smooth" ? Cap::smooth
+                                                        : Cap::minimum;
     cohesion_without_pressure
       = prm.get("Strength without pressure") == "cohesion";
     if (!has_relative_entries())

@@ -89,8 +89,9 @@ TEST(MuIRheology, CapFloorAndZeroStrainRate)
 // the kinks of min().
 TEST(MuIRheology, DerivativesMatchFiniteDifferences)
 {
-  for (const auto cap :
-       {slump::MuIRheology::Cap::minimum, slump::MuIRheology::Cap::harmonic})
+  for (const auto cap : {slump::MuIRheology::Cap::minimum,
+                         slump::MuIRheology::Cap::harmonic,
+                         slump::MuIRheology::Cap::smooth})
   {
     auto r              = paper_rheology(0.05);
     r.cap               = cap;
@@ -117,6 +118,54 @@ TEST(MuIRheology, DerivativesMatchFiniteDifferences)
           << "gd " << gd << " p " << p;
       }
   }
+}
+
+// The smooth cap is Eq. 10 with its kink rounded: eta = a / sqrt(1 + r^2),
+// r = a / eta_max, a = max(eta_p, eta_min). Exactly eta_max / sqrt(2) where
+// eta_p = eta_max, within r^2 / 2 of eta_p below the cap and 1 / (2 r^2) of
+// eta_max above it (the first terms of the binomial series), the floor
+// unchanged, and the derivative continuous through the cap, where min()
+// jumps from d eta_p / d gamma_dot to 0.
+TEST(MuIRheology, SmoothCapRoundsOnlyTheKink)
+{
+  auto r              = paper_rheology(0.1);
+  r.minimum_viscosity = 1e-3;
+  auto smooth         = r;
+  smooth.cap          = slump::MuIRheology::Cap::smooth;
+  const double p      = 0.5;
+  // The strain rate at which eta_p = eta_max, by bisection on the law.
+  double lo = 1e-6, hi = 1.;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double mid = std::sqrt(lo * hi);
+    (r.shear_stress(mid, p) / mid > r.maximum_viscosity ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(smooth.viscosity(hi, p).viscosity,
+              r.maximum_viscosity / std::sqrt(2.),
+              1e-9 * r.maximum_viscosity);
+  for (const double factor : {1e-3, 1e-2, 1e-1, 10., 1e2, 1e3})
+  {
+    const double gd    = hi / factor; // eta_p ~ factor * eta_max
+    const double exact = r.viscosity(gd, p).viscosity;
+    const double ratio = r.shear_stress(gd, p) / gd / r.maximum_viscosity;
+    const double bound
+      = ratio < 1. ? ratio * ratio / 2. : 0.5 / (ratio * ratio);
+    EXPECT_NEAR(smooth.viscosity(gd, p).viscosity / exact, 1., bound)
+      << "eta_p / eta_max = " << ratio;
+    EXPECT_LT(smooth.viscosity(gd, p).viscosity, exact);
+  }
+  const auto fast = smooth.viscosity(1e9, p);
+  EXPECT_TRUE(fast.floored);
+  EXPECT_DOUBLE_EQ(fast.viscosity,
+                   1e-3 / std::sqrt(1. + 1e-10)); // a = eta_min, r = 1e-5
+  // Continuous derivative across the cap: left and right of it agree to
+  // the change of the derivative over the interval (min() jumps to 0).
+  const double below
+    = smooth.viscosity(hi * (1. + 1e-7), p).derivative_wrt_strain_rate,
+    above = smooth.viscosity(hi * (1. - 1e-7), p).derivative_wrt_strain_rate;
+  EXPECT_NEAR(below / above, 1., 1e-5);
+  EXPECT_LT(above, 0.);
+  EXPECT_EQ(r.viscosity(hi * (1. - 1e-7), p).derivative_wrt_strain_rate, 0.);
 }
 
 TEST(MuIRheology, ClippedPressureHasNoPressureDerivative)

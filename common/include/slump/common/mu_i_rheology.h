@@ -11,9 +11,16 @@
 //   mu(I)      = mu_s + dmu / (I0 / I + 1),
 //   eta_plastic= (tau_c + mu(I) P) / gamma_dot,
 // and the effective viscosity is eta_plastic floored at eta_min and capped
-// at eta_max, either by the paper's min() (Eq. 10) or by the smooth harmonic
+// at eta_max, either by the paper's min() (Eq. 10), by the smooth harmonic
 // cap eta = 1 / (1 / (eta_plastic + eta_min) + 1 / eta_max) that ASPECT's
-// Drucker-Prager model uses (continuous derivative).
+// Drucker-Prager model uses (continuous derivative, and the Bingham law
+// for eta_min = the Bingham viscosity), or by Eq. 10 with the kink of its
+// cap rounded: with a = max(eta_plastic, eta_min),
+//   eta = a / sqrt(1 + (a / eta_max)^2),
+// 1 / eta the 2-norm of (1 / a, 1 / eta_max) where Eq. 10 takes the larger
+// of the two. Its derivative is continuous where the material starts to
+// yield, which a Newton-type iteration needs on fine meshes: the kink of
+// min() makes its line search stall at the onset of a collapse.
 //
 // With these conventions the deviatoric stress tau = 2 eta D has the
 // invariant |tau| = sqrt(tau:tau / 2) = eta gamma_dot = tau_c + mu(I) P
@@ -53,6 +60,7 @@ namespace slump
     {
       minimum,  // eta = min(max(eta_plastic, eta_min), eta_max), Eq. 10
       harmonic, // eta = 1 / (1/(eta_plastic + eta_min) + 1/eta_max)
+      smooth,   // eta = a / sqrt(1 + (a/eta_max)^2), a = max(eta_p, eta_min)
     };
 
     /// Parameters in the non-dimensional units of the caller (the paper's
