@@ -71,8 +71,15 @@ def parser(doc):
 
 
 def dry_run(study):
-    from . import cases
-    for c in cases.grid_cases(study):
+    """Print the cases a run would start with: the grid's, or, for a
+    bisection, its first round (the later rounds depend on the verdicts)."""
+    from . import bisection, cases
+    grid = cases.grid_cases(study)
+    if study.mode == "bisection":
+        k = study.jobs or os.cpu_count() or 1
+        rounds = [bisection.Bisection(c, study.bisection, k) for c in grid]
+        grid = [b.case(p) for b in rounds for p in b.points()]
+    for c in grid:
         case = cases.Case(study, c)
         print(case.directory)
         print(case.text)

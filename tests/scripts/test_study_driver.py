@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Unit test of the study driver on the stand-in solver (boundary H0/d =
 0.45 Bond): a grid study runs every case once and a rerun reuses them all;
-a bisection brackets the known threshold to its tolerance; derived entries
+a bisection brackets the known threshold to its tolerance (and its dry run
+prints the first round); derived entries
 and study variables are computed per case; a case needing two cores never
 shares the two cores of this machine with another; the Fig. 10 boundary
 fit recovers a known slope."""
@@ -75,6 +76,15 @@ subsection Bisection
   set Relative tolerance = 0.01
 end
 """
+    # --dry-run prints the first round, the bracket cut in 3: H = 70, 135.
+    r = run(w.study(bis, "bisection"), "--jobs", "2", "--dry-run")
+    heights = [line.split("=")[1].strip() for line in r.stdout.splitlines()
+               if "set Height over diameter" in line]
+    check(r.returncode == 0 and [float(h) for h in heights] == [70., 135.],
+          f"dry run of the bisection: first round {heights}\n" + r.stderr)
+    check(not os.path.exists(os.path.join(w.out("bisection"),
+                                          "results.csv")),
+          "and runs nothing")
     r = run(w.study(bis, "bisection"), "--jobs", "2")
     check(r.returncode == 0, "bisection ran\n" + r.stdout + r.stderr)
     t = list(csv.DictReader(open(f"{w.out('bisection')}/thresholds.csv")))[0]
