@@ -221,7 +221,10 @@ namespace slump
                       "(within 1 % of it wherever a/eta_max is below 0.14 "
                       "or above 7), so that Newton-type iterations do not "
                       "stall where the material starts to yield (the "
-                      "reference column at finest level 7).");
+                      "reference column at finest level 7). Material just "
+                      "below yield creeps faster under it (eta_max/sqrt(2) "
+                      "where eta_p = eta_max), which lowers a column's "
+                      "stability threshold at eta_max = 100 by 1.5-6 %.");
     prm.declare_entry(
       "Strength without pressure",
       "cohesion",
