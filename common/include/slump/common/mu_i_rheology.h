@@ -20,7 +20,9 @@
 // 1 / eta the 2-norm of (1 / a, 1 / eta_max) where Eq. 10 takes the larger
 // of the two. Its derivative is continuous where the material starts to
 // yield, which a Newton-type iteration needs on fine meshes: the kink of
-// min() makes its line search stall at the onset of a collapse.
+// min() makes its line search stall at the onset of a collapse. The price
+// is a softer material just below yield (eta_max / sqrt(2) where
+// eta_plastic = eta_max), which a stability verdict decided by creep feels.
 //
 // With these conventions the deviatoric stress tau = 2 eta D has the
 // invariant |tau| = sqrt(tau:tau / 2) = eta gamma_dot = tau_c + mu(I) P
