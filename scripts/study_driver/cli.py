@@ -74,9 +74,10 @@ def dry_run(study):
     """Print the cases a run would start with: the grid's, or, for a
     bisection, its first round (the later rounds depend on the verdicts)."""
     from . import bisection, cases
+    from .runner import local_concurrency
     grid = cases.grid_cases(study)
     if study.mode == "bisection":
-        k = study.jobs or os.cpu_count() or 1
+        k = local_concurrency(study)
         rounds = [bisection.Bisection(c, study.bisection, k) for c in grid]
         grid = [b.case(p) for b in rounds for p in b.points()]
     for c in grid:

@@ -17,6 +17,12 @@ from .progress import Progress
 STOP_GRACE_S = 600.0   # how long a stopped study waits for its checkpoints
 
 
+def local_concurrency(study):
+    """Cases at a time on this machine: --jobs, or one per `Cores per
+    case` of the cores this process may use."""
+    return study.jobs or max(1, local_cores() // study.cores_per_case)
+
+
 class StudyRun:
     def __init__(self, study, scheduler=None, scheduler_file=None,
                  stream=sys.stdout):
@@ -199,8 +205,7 @@ class StudyRun:
     def concurrency(self):
         if self.scheduler or self.scheduler_file:
             return self.start_engine().capacity
-        return self.study.jobs or max(1, local_cores() //
-                                      self.study.cores_per_case)
+        return local_concurrency(self.study)
 
     def start_engine(self):
         if self.engine is None:
