@@ -205,6 +205,12 @@ namespace slump::fem
       partition(i) = tria.locally_owned_subdomain();
     data_out.add_data_vector(partition, "partition");
     data_out.build_patches(solver.get_mapping(), 2);
+    // deal.II compresses with zlib's best compression by default, which
+    // costs several times its fastest level for files a few per cent
+    // smaller; the fields are written often and read once.
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    data_out.set_flags(flags);
 
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(
       directory + "/", "solution", written.size(), comm, 4, 0);
