@@ -19,6 +19,7 @@ add_library(slump_fem
   source/column_measurements.cc
   source/column_parameters.cc
   source/column_two_phase_material.cc
+  source/connected_front.cc
   source/continuum_checkpoint.cc
   source/continuum_problem.cc
   source/continuum_problem_output.cc

@@ -364,11 +364,22 @@ def fig5(out, rows, thresholds=None):
 
 
 def mesh_table(out, rows, thresholds=None):
-    """Markdown table of the mesh study (runout, height, rupture angle and
-    cost against the finest cell)."""
-    lines = ["| max level | finest cell | runout | height | rupture angle "
-             "(deg) | area drift | steps | wall (s) |",
-             "|---|---|---|---|---|---|---|---|"]
+    """Markdown table of the mesh study (runout, the deposit's front,
+    height, rupture angle and cost against the finest cell), and the
+    Richardson estimate of the deposit's front: the largest x of the
+    contour bounding the largest connected granular region
+    (runout_connected_final), which leaves out the sub-cell lenses of
+    grains the level set can leave detached ahead of the toe; the largest
+    x of the whole contour (runout_final) jumps onto them. Runs written
+    before that measure existed fall back to runout_final."""
+    def front(r):
+        v = _num(r, "runout_connected_final")
+        return v if v is not None else _num(r, "runout_final")
+
+    lines = ["| max level | finest cell | runout (whole contour) | "
+             "front of the deposit | height | rupture angle (deg) | "
+             "area drift | steps | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(_done(rows), key=lambda r: _num(
             r, "Mesh refinement/Maximum level") or 0):
         def f(k, fmt):
@@ -376,18 +387,24 @@ def mesh_table(out, rows, thresholds=None):
             return format(v, fmt) if v is not None else "-"
         lines.append(f"| {r.get('Mesh refinement/Maximum level')} | "
                      f"{f('finest_cell', '.4g')} | {f('runout_final', '.4f')} |"
+                     f" {f('runout_connected_final', '.4f')} |"
                      f" {f('height_final', '.4f')} | "
                      f"{f('rupture_angle_deg', '.1f')} | "
                      f"{f('area_drift', '.2e')} | {r.get('n_steps')} | "
                      f"{f('wall_time_s', '.1f')} |")
-    levels = sorted((_num(r, "finest_cell"), _num(r, "runout_final"))
+    levels = sorted((_num(r, "finest_cell"), front(r))
                     for r in _done(rows)
-                    if _num(r, "finest_cell") and _num(r, "runout_final"))
+                    if _num(r, "finest_cell") and front(r))
     estimate = richardson_estimate(levels[::-1])
     if estimate:
         lines += ["", _richardson_sentence(estimate)]
         with open(os.path.join(out, "mesh_convergence.json"), "w") as fh:
             json.dump(estimate, fh, indent=2)
+    elif len(levels) >= 3:
+        values = ", ".join(f"{v:.4f}" for _, v in levels[::-1][-3:])
+        lines += ["", f"No Richardson estimate: the deposit's front on the "
+                  f"three finest levels ({values}) is not in the asymptotic "
+                  f"range (the differences change sign or do not shrink)."]
     path = os.path.join(out, "mesh_table.md")
     with open(path, "w") as fh:
         fh.write("\n".join(lines) + "\n")

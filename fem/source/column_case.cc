@@ -429,6 +429,7 @@ namespace slump::fem
     line                = measurements->rupture_line();
     rupture_table       = measurements->rupture_table();
     finest_cell         = level_set->minimal_cell_edge();
+    runout_connected    = measurements->connected_runout();
     corner              = measurements->corner_deformation(line,
                                               output.corner_margin
                                                 * geometry.column_height,
@@ -453,6 +454,7 @@ namespace slump::fem
     summary.set("verdict", StabilityMonitor::name(monitor->get_verdict()));
     summary.set("runout_initial", R0);
     summary.set("runout_final", runout);
+    summary.set("runout_connected_final", runout_connected);
     summary.set("base_front_final", base_front);
     summary.set("height_initial", H0);
     summary.set("height_final", height);

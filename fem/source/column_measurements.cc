@@ -1,18 +1,21 @@
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_poly.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/vector.h>
 
 #include <slump/fem/column_measurements.h>
 
 #include <slump/fem/column_two_phase_material.h>
+#include <slump/fem/connected_front.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 
 namespace slump::fem
 {
@@ -103,6 +106,25 @@ namespace slump::fem
     std::vector<double> values(points.size() * (dim + 2), 0.);
     Vector<double>      local(fe.n_dofs_per_cell()),
       ls_local(ls_fe.n_dofs_per_cell());
+    // All shape functions of a scalar FE_Q at once, from one evaluation of
+    // its tensor-product basis (FE_Q numbers its shape functions as its
+    // polynomial space does): the velocity element is the first base
+    // element of the flow's system, the level set's its own.
+    const auto basis_of = [](const FiniteElement<dim> &element)
+    {
+      const auto *q = dynamic_cast<const FE_Poly<dim> *>(&element);
+      AssertThrow(q != nullptr,
+                  ExcMessage("the column measurements expect FE_Q elements"));
+      return &q->get_poly_space();
+    };
+    const auto         *velocity_basis = basis_of(fe.base_element(0));
+    const auto         *ls_basis       = basis_of(ls_fe);
+    std::vector<double> N_velocity(fe.base_element(0).n_dofs_per_cell()),
+      N_level_set(ls_fe.n_dofs_per_cell());
+    std::vector<Tensor<1, dim>> dN;
+    std::vector<Tensor<2, dim>> d2N;
+    std::vector<Tensor<3, dim>> d3N;
+    std::vector<Tensor<4, dim>> d4N;
     for (unsigned int k = 0; k < points.size(); ++k)
     {
       const auto cell = locate(points[k], dof_handler);
@@ -115,19 +137,22 @@ namespace slump::fem
       for (unsigned int d = 0; d < dim; ++d)
         unit[d] = std::clamp((points[k][d] - lo[d]) / (hi[d] - lo[d]), 0., 1.);
       cell->get_dof_values(flow.solution(), local);
+      velocity_basis->evaluate(unit, N_velocity, dN, d2N, d3N, d4N);
       for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
       {
-        const unsigned int c = fe.system_to_component_index(i).first;
-        if (c < dim)
-          values[k * (dim + 2) + c]
-            += local[i] * fe.shape_value_component(i, unit, c);
+        const auto base = fe.system_to_base_index(i);
+        if (base.first.first != 0)
+          continue;                               // the pressure
+        const unsigned int c = base.first.second; // velocity component
+        values[k * (dim + 2) + c] += local[i] * N_velocity[base.second];
       }
       const typename DoFHandler<dim>::active_cell_iterator ls_cell(
         &triangulation, cell->level(), cell->index(), &ls_dof);
       ls_cell->get_dof_values(level_set.solution(), ls_local);
+      ls_basis->evaluate(unit, N_level_set, dN, d2N, d3N, d4N);
       double v = 0.;
       for (unsigned int i = 0; i < ls_fe.n_dofs_per_cell(); ++i)
-        v += ls_local[i] * ls_fe.shape_value(i, unit);
+        v += ls_local[i] * N_level_set[i];
       values[k * (dim + 2) + dim]     = v;
       values[k * (dim + 2) + dim + 1] = 1.;
     }
@@ -204,6 +229,88 @@ namespace slump::fem
     for (const auto &p : level_set.interface_points())
       x = std::max(x, p[0]);
     return x;
+  }
+
+  template <int dim> double ColumnMeasurements<dim>::connected_runout() const
+  {
+    // Raster points per finest cell edge: a spacing of 1/16 of a cell
+    // leaves out a lens more than about 1.5/16 of a cell from the deposit.
+    constexpr unsigned int             per_finest_cell = 16;
+    const auto                        &comm = triangulation.get_communicator();
+    const double                       base_front = last_zero_on_axis(0);
+    std::vector<std::array<double, 2>> contour{{{base_front, 0.}}};
+    for (const auto &p : level_set.interface_points())
+      contour.push_back({{p[0], p[1]}});
+
+    // The raster, aligned with the finest cells of the box mesh, covers
+    // [0, X] x [0, Y] just beyond the contour.
+    const unsigned int finest = triangulation.n_global_levels() - 1;
+    const double       cell_x
+      = geometry.domain_length / geometry.repetitions_x / double(1u << finest),
+      cell_y
+      = geometry.domain_height / geometry.repetitions_y / double(1u << finest);
+    double extent_x = 0., extent_y = 0.;
+    for (const auto &p : contour)
+      extent_x = std::max(extent_x, p[0]), extent_y = std::max(extent_y, p[1]);
+    GranularRaster raster;
+    raster.dx = cell_x / per_finest_cell;
+    raster.dy = cell_y / per_finest_cell;
+    raster.nx
+      = std::min<unsigned int>(std::ceil((extent_x + 2. * cell_x) / raster.dx),
+                               std::lround(geometry.domain_length / raster.dx));
+    raster.ny
+      = std::min<unsigned int>(std::ceil((extent_y + 2. * cell_y) / raster.dy),
+                               std::lround(geometry.domain_height / raster.dy));
+    raster.inside.assign(std::size_t(raster.nx) * raster.ny, 0);
+
+    // Each rank samples its cells: a cell whose nodal values of phi are all
+    // negative is granular throughout, one with all positive is air, and a
+    // cut cell is evaluated at its raster points (m x m per cell, tabulated
+    // once per m).
+    const auto    &ls_dof = level_set.get_dof_handler();
+    const auto    &fe     = level_set.get_fe();
+    Vector<double> local(fe.n_dofs_per_cell());
+    std::map<unsigned int, std::vector<double>> tables;
+    for (const auto &cell : ls_dof.active_cell_iterators())
+    {
+      if (!cell->is_locally_owned())
+        continue;
+      const Point<dim> lo = cell->vertex(0);
+      const long       i0 = std::lround(lo[0] / raster.dx),
+                 j0       = std::lround(lo[1] / raster.dy);
+      if (i0 >= long(raster.nx) || j0 >= long(raster.ny))
+        continue;
+      cell->get_dof_values(level_set.solution(), local);
+      if (*std::min_element(local.begin(), local.end()) > 0.)
+        continue;
+      const unsigned int m = per_finest_cell << (finest - cell->level());
+      const bool         all_granular
+        = *std::max_element(local.begin(), local.end()) < 0.;
+      auto &table = tables[m];
+      if (!all_granular && table.empty())
+        for (unsigned int b = 0; b < m; ++b)
+          for (unsigned int a = 0; a < m; ++a)
+            for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+              table.push_back(
+                fe.shape_value(i, Point<dim>((a + 0.5) / m, (b + 0.5) / m)));
+      for (unsigned int b = 0; b < m && j0 + b < raster.ny; ++b)
+        for (unsigned int a = 0; a < m && i0 + a < raster.nx; ++a)
+        {
+          bool inside = all_granular;
+          if (!all_granular)
+          {
+            double     phi = 0.;
+            const auto row = table.begin() + (a + m * b) * fe.n_dofs_per_cell();
+            for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+              phi += local[i] * row[i];
+            inside = phi < 0.;
+          }
+          raster.inside[(i0 + a) + std::size_t(j0 + b) * raster.nx] = inside;
+        }
+    }
+    // Every raster point lies inside exactly one active cell.
+    Utilities::MPI::sum(raster.inside, comm, raster.inside);
+    return connected_front(raster, contour, runout());
   }
 
   template <int dim>

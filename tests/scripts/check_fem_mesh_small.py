@@ -15,7 +15,11 @@ front (its own error ~ the level 5-6 difference, 0.007):
   (the nose, and so the front, is located to within a cell; measured 0.11 =
   0.36 h_3 and 0.084 = 0.54 h_4);
 - the top of the column on the axis stays at rest in the static region:
-  height within 0.005 of 0.998 H0 at both levels (measured 0.9980, 0.9982).
+  height within 0.005 of 0.998 H0 at both levels (measured 0.9980, 0.9982);
+- the deposit's front (the contour bounding the largest connected granular
+  region) is a part of the whole contour's, so it lies at or behind the
+  runout, and within one finest cell of it (a detached lens is thinner
+  than a cell and no farther than one from the toe).
 """
 import os
 import sys
@@ -34,6 +38,10 @@ for level, r in sorted(by_level.items()):
           f"level {level}: the column collapses, run to t = 5")
     x[level] = float(r["runout_final"])
     h = float(r["height_final"])
+    deposit, cell = float(r["runout_connected_final"]), FINEST_CELL[level]
+    check(x[level] - cell <= deposit <= x[level] + 1e-12,
+          f"level {level}: deposit's front {deposit:.4f} at or behind the "
+          f"runout {x[level]:.4f}, within a finest cell")
     check(abs(h - 0.998) < 0.005, f"level {level}: height {h:.4f} = 0.998 "
           "within 0.005 (static top)")
 check(x[3] > x[4] > X6_TABLE, f"front converges from above: level 3 "

@@ -121,5 +121,7 @@ namespace slump::fem
                       rupture_table;
     CornerDeformation corner;
     double            finest_cell = 0.;
+    /// The runout of the deposit proper (without detached lenses).
+    double runout_connected = 0.;
   };
 } // namespace slump::fem

@@ -3,9 +3,13 @@
 // Measurements of the collapsing column (2-D), all collective over the MPI
 // ranks and independent of the partition:
 //
-// * runout x_f: the front of the granular phase along the base, the last
-//   zero of phi(x, 0) (sampled on every base face and located by linear
-//   interpolation between the samples, 16 per face);
+// * base front: the last zero of phi(x, 0) (sampled on every base face and
+//   located by linear interpolation between the samples, 16 per face);
+// * runout x_f: the largest x of the granular phase, the base front or a
+//   point of the zero contour above it (an overhanging nose);
+// * the runout of the deposit proper: the same over the part of the
+//   contour that bounds the largest connected granular region, sampled on
+//   a raster (connected_front.h);
 // * height: the top of the granular phase on the symmetry plane, the last
 //   zero of phi(0, y) (the deposit's highest point for a collapse, H0 for
 //   a column that stays);
@@ -72,6 +76,13 @@ namespace slump::fem
     /// it (an overhanging nose during the collapse; the base front for a
     /// deposit), collective.
     double runout() const;
+    /// Runout of the deposit proper: as runout(), over the contour points
+    /// that bound the largest connected granular region (connected_front.h)
+    /// on a raster 16 times finer than the finest cell, so that sub-cell
+    /// lenses of grains detached ahead of the toe do not count (collective;
+    /// for the end of a run: about 10^5 raster points a level-5 mesh, four
+    /// times that per level finer).
+    double connected_runout() const;
     /// max over the tracers of their displacement from the initial point.
     double max_tracer_displacement() const;
     /// Top of the granular phase on the symmetry plane (collective).
