@@ -225,10 +225,7 @@ namespace slump::fem
 
   template <int dim> double ColumnMeasurements<dim>::runout() const
   {
-    double x = last_zero_on_axis(0);
-    for (const auto &p : level_set.interface_points())
-      x = std::max(x, p[0]);
-    return x;
+    return std::max(last_zero_on_axis(0), level_set.rightmost_interface_x());
   }
 
   template <int dim> double ColumnMeasurements<dim>::connected_runout() const

@@ -562,8 +562,9 @@ namespace slump
 
 
     template <int dim>
-    std::vector<typename LevelSet<dim>::InterfaceSample>
-    LevelSet<dim>::local_interface_samples() const
+    void LevelSet<dim>::sample_cut_cell(
+      const typename DoFHandler<dim>::active_cell_iterator &cell,
+      std::vector<InterfaceSample>                         &samples) const
     {
       const unsigned int n_per_direction
         = parameters.reinitialization_samples > 0
@@ -586,9 +587,8 @@ namespace slump
         }
       }
 
-      const unsigned int           dofs_per_cell = fe.n_dofs_per_cell();
-      Vector<double>               values(dofs_per_cell);
-      std::vector<InterfaceSample> samples;
+      const unsigned int dofs_per_cell = fe.n_dofs_per_cell();
+      Vector<double>     values(dofs_per_cell);
       // phi_h and its reference gradient at xi, all shape functions in one
       // evaluation of the tensor-product basis (FE_Q numbers its shape
       // functions as its polynomial space does).
@@ -610,63 +610,108 @@ namespace slump
         }
         return phi;
       };
+      cell->get_dof_values(current, values);
+      const AffineCellMap<dim> map(cell);
+      const double             h = cell->diameter() / std::sqrt(1. * dim);
+      const double             tolerance = 1e-12 * h;
+
+      for (const Point<dim> &start : lattice)
+      {
+        // Newton projection onto phi_h = 0 along the gradient:
+        // x <- x - phi grad phi / |grad phi|^2, in reference
+        // coordinates xi <- xi + J^{-1} dx.
+        Point<dim>     xi = start;
+        Tensor<1, dim> gradient;
+        bool           converged = false, inside = true;
+        for (unsigned int it = 0; it < 20 && inside; ++it)
+        {
+          Tensor<1, dim> grad_ref;
+          const double   phi = evaluate(xi, grad_ref);
+          gradient           = transpose(map.J_inverse) * grad_ref;
+          const double g2    = gradient.norm_square();
+          if (g2 < 1e-24)
+            break;
+          Tensor<1, dim> dx = -phi / g2 * gradient;
+          if (dx.norm() > 0.5 * h)
+            dx *= 0.5 * h / dx.norm();
+          xi += map.J_inverse * dx;
+          for (unsigned int d = 0; d < dim; ++d)
+            if (xi[d] < -1e-10 || xi[d] > 1. + 1e-10)
+              inside = false;
+          if (dx.norm() < tolerance)
+          {
+            converged = true;
+            break;
+          }
+        }
+        if (!converged || !inside)
+          continue;
+        // Normal at the converged point.
+        Tensor<1, dim> grad_ref;
+        evaluate(xi, grad_ref);
+        gradient = transpose(map.J_inverse) * grad_ref;
+        InterfaceSample sample;
+        sample.point  = map.to_real(xi);
+        sample.normal = gradient / gradient.norm();
+        // Lattice spacing: neighbouring samples are at most this far
+        // apart along the contour, so the tangent disks of this
+        // radius cover it.
+        sample.radius = h / n_per_direction;
+        samples.push_back(sample);
+      }
+    }
+
+
+    template <int dim>
+    std::vector<typename LevelSet<dim>::InterfaceSample>
+    LevelSet<dim>::local_interface_samples(const bool rightmost_only) const
+    {
+      Vector<double>               values(fe.n_dofs_per_cell());
+      std::vector<InterfaceSample> samples;
+      // The cut cells; for the rightmost point only, ordered by their right
+      // edge from the right, so that the cells whose right edge lies left
+      // of the best sample so far need not be sampled.
+      using CellIterator = typename DoFHandler<dim>::active_cell_iterator;
+      std::vector<std::pair<double, CellIterator>> cut_cells;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
         {
           cell->get_dof_values(current, values);
-          if (!is_cut(values))
-            continue;
-
-          const AffineCellMap<dim> map(cell);
-          const double             h = cell->diameter() / std::sqrt(1. * dim);
-          const double             tolerance = 1e-12 * h;
-
-          for (const Point<dim> &start : lattice)
-          {
-            // Newton projection onto phi_h = 0 along the gradient:
-            // x <- x - phi grad phi / |grad phi|^2, in reference
-            // coordinates xi <- xi + J^{-1} dx.
-            Point<dim>     xi = start;
-            Tensor<1, dim> gradient;
-            bool           converged = false, inside = true;
-            for (unsigned int it = 0; it < 20 && inside; ++it)
-            {
-              Tensor<1, dim> grad_ref;
-              const double   phi = evaluate(xi, grad_ref);
-              gradient           = transpose(map.J_inverse) * grad_ref;
-              const double g2    = gradient.norm_square();
-              if (g2 < 1e-24)
-                break;
-              Tensor<1, dim> dx = -phi / g2 * gradient;
-              if (dx.norm() > 0.5 * h)
-                dx *= 0.5 * h / dx.norm();
-              xi += map.J_inverse * dx;
-              for (unsigned int d = 0; d < dim; ++d)
-                if (xi[d] < -1e-10 || xi[d] > 1. + 1e-10)
-                  inside = false;
-              if (dx.norm() < tolerance)
-              {
-                converged = true;
-                break;
-              }
-            }
-            if (!converged || !inside)
-              continue;
-            // Normal at the converged point.
-            Tensor<1, dim> grad_ref;
-            evaluate(xi, grad_ref);
-            gradient = transpose(map.J_inverse) * grad_ref;
-            InterfaceSample sample;
-            sample.point  = map.to_real(xi);
-            sample.normal = gradient / gradient.norm();
-            // Lattice spacing: neighbouring samples are at most this far
-            // apart along the contour, so the tangent disks of this
-            // radius cover it.
-            sample.radius = h / n_per_direction;
-            samples.push_back(sample);
-          }
+          if (is_cut(values))
+            cut_cells.emplace_back(
+              cell->vertex(GeometryInfo<dim>::vertices_per_cell - 1)[0], cell);
         }
+      // A sample may lie outside its cell by the 1e-10 of the projection's
+      // inside test (in unit coordinates): a cell is passed over only when
+      // its right edge is left of the best sample by more than that.
+      double margin = 0.;
+      for (const auto &c : cut_cells)
+        margin = std::max(margin, 1e-9 * c.second->diameter());
+      if (rightmost_only)
+        std::stable_sort(cut_cells.begin(),
+                         cut_cells.end(),
+                         [](const auto &a, const auto &b)
+                         { return a.first > b.first; });
+      double rightmost = -std::numeric_limits<double>::infinity();
+      for (const auto &[right_edge, cell] : cut_cells)
+      {
+        if (rightmost_only && right_edge + margin < rightmost)
+          break;
+        const std::size_t first = samples.size();
+        sample_cut_cell(cell, samples);
+        for (std::size_t k = first; k < samples.size(); ++k)
+          rightmost = std::max(rightmost, samples[k].point[0]);
+      }
       return samples;
+    }
+
+
+    template <int dim> double LevelSet<dim>::rightmost_interface_x() const
+    {
+      double x = -std::numeric_limits<double>::infinity();
+      for (const auto &s : local_interface_samples(true))
+        x = std::max(x, s.point[0]);
+      return Utilities::MPI::max(x, mpi_communicator);
     }
 
 

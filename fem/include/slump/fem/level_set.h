@@ -231,6 +231,10 @@ namespace slump
       /// reinitialisation), gathered from all ranks.
       std::vector<dealii::Point<dim>> interface_points() const;
 
+      /// The largest x of interface_points(), sampling only the cut cells
+      /// that can hold it (collective; -infinity without an interface).
+      double rightmost_interface_x() const;
+
       /// Register phi^n and phi^{n-1} for transfer; call after the
       /// refinement flags are set, before
       /// Triangulation::execute_coarsening_and_refinement().
@@ -324,8 +328,17 @@ namespace slump
         double                 radius;
       };
 
-      /// Samples of the zero contour on the locally owned cut cells.
-      std::vector<InterfaceSample> local_interface_samples() const;
+      /// Appends the samples of the zero contour in a cut cell: the
+      /// Newton projections onto phi_h = 0 of a lattice of starting points.
+      void sample_cut_cell(
+        const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+        std::vector<InterfaceSample> &samples) const;
+
+      /// Samples of the zero contour on the locally owned cut cells; with
+      /// @p rightmost_only, on those cells only that can hold the sample of
+      /// largest x (the cells whose right edge lies beyond it).
+      std::vector<InterfaceSample> local_interface_samples(bool rightmost_only
+                                                           = false) const;
 
       /// All ranks' samples.
       std::vector<InterfaceSample> gather_interface_samples() const;
