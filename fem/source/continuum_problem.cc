@@ -153,7 +153,13 @@ namespace slump::fem
       // in its destructor while an error unwinds the stack; the statistics
       // over ranks are printed explicitly at the end of a run.
       , timer(pcout, TimerOutput::never, TimerOutput::wall_times)
-      , triangulation(comm)
+      // p4est keeps the mesh 2:1 balanced across faces and vertices, and
+      // undoes a coarsening that would break that balance; the same rule
+      // in the triangulation's own smoothing drops such coarsening flags
+      // before the mesh is rebuilt, so that an adaptation that would change
+      // nothing is recognised as such.
+      , triangulation(comm,
+                      Triangulation<dim>::limit_level_difference_at_vertices)
   {
     case_name = prm.get("Case name");
     equations.parse_parameters(prm);
