@@ -246,6 +246,7 @@ namespace slump::fem
       = geometry.domain_length / geometry.repetitions_x / double(1u << finest),
       cell_y
       = geometry.domain_height / geometry.repetitions_y / double(1u << finest);
+    // The largest x of the whole contour is runout().
     double extent_x = 0., extent_y = 0.;
     for (const auto &p : contour)
       extent_x = std::max(extent_x, p[0]), extent_y = std::max(extent_y, p[1]);
@@ -307,7 +308,7 @@ namespace slump::fem
     }
     // Every raster point lies inside exactly one active cell.
     Utilities::MPI::sum(raster.inside, comm, raster.inside);
-    return connected_front(raster, contour, runout());
+    return connected_front(raster, contour, extent_x);
   }
 
   template <int dim>

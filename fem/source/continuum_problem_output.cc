@@ -186,6 +186,7 @@ namespace slump::fem
     // replace these nulls.
     for (const char *key : {"runout_initial",
                             "runout_final",
+                            "runout_connected_final",
                             "height_final",
                             "max_displacement",
                             "granular_area_initial",
