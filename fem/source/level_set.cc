@@ -561,33 +561,44 @@ namespace slump
     } // namespace
 
 
+    template <int dim> unsigned int LevelSet<dim>::samples_per_direction() const
+    {
+      return parameters.reinitialization_samples > 0
+               ? parameters.reinitialization_samples
+               : 2 * fe.degree + 1;
+    }
+
+
+    template <int dim>
+    std::vector<Point<dim>> LevelSet<dim>::sample_lattice() const
+    {
+      // Cell-centred points of the unit cell, samples_per_direction() a
+      // direction.
+      const unsigned int      n = samples_per_direction();
+      std::vector<Point<dim>> lattice;
+      for (unsigned int k = 0; k < Utilities::pow(n, dim); ++k)
+      {
+        Point<dim>   xi;
+        unsigned int rest = k;
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          xi[d] = (rest % n + 0.5) / n;
+          rest /= n;
+        }
+        lattice.push_back(xi);
+      }
+      return lattice;
+    }
+
+
     template <int dim>
     void LevelSet<dim>::sample_cut_cell(
       const typename DoFHandler<dim>::active_cell_iterator &cell,
+      const std::vector<Point<dim>>                        &lattice,
       std::vector<InterfaceSample>                         &samples) const
     {
-      const unsigned int n_per_direction
-        = parameters.reinitialization_samples > 0
-            ? parameters.reinitialization_samples
-            : 2 * fe.degree + 1;
-      // Lattice of cell-centred points in the unit cell.
-      std::vector<Point<dim>> lattice;
-      {
-        const unsigned int n_total = Utilities::pow(n_per_direction, dim);
-        for (unsigned int k = 0; k < n_total; ++k)
-        {
-          Point<dim>   xi;
-          unsigned int rest = k;
-          for (unsigned int d = 0; d < dim; ++d)
-          {
-            xi[d] = (rest % n_per_direction + 0.5) / n_per_direction;
-            rest /= n_per_direction;
-          }
-          lattice.push_back(xi);
-        }
-      }
-
-      const unsigned int dofs_per_cell = fe.n_dofs_per_cell();
+      const unsigned int n_per_direction = samples_per_direction();
+      const unsigned int dofs_per_cell   = fe.n_dofs_per_cell();
       Vector<double>     values(dofs_per_cell);
       // phi_h and its reference gradient at xi, all shape functions in one
       // evaluation of the tensor-product basis (FE_Q numbers its shape
@@ -666,8 +677,9 @@ namespace slump
     std::vector<typename LevelSet<dim>::InterfaceSample>
     LevelSet<dim>::local_interface_samples(const bool rightmost_only) const
     {
-      Vector<double>               values(fe.n_dofs_per_cell());
-      std::vector<InterfaceSample> samples;
+      Vector<double>                values(fe.n_dofs_per_cell());
+      std::vector<InterfaceSample>  samples;
+      const std::vector<Point<dim>> lattice = sample_lattice();
       // The cut cells; for the rightmost point only, ordered by their right
       // edge from the right, so that the cells whose right edge lies left
       // of the best sample so far need not be sampled.
@@ -685,20 +697,22 @@ namespace slump
       // inside test (in unit coordinates): a cell is passed over only when
       // its right edge is left of the best sample by more than that.
       double margin = 0.;
-      for (const auto &c : cut_cells)
-        margin = std::max(margin, 1e-9 * c.second->diameter());
       if (rightmost_only)
+      {
+        for (const auto &c : cut_cells)
+          margin = std::max(margin, 1e-9 * c.second->diameter());
         std::stable_sort(cut_cells.begin(),
                          cut_cells.end(),
                          [](const auto &a, const auto &b)
                          { return a.first > b.first; });
+      }
       double rightmost = -std::numeric_limits<double>::infinity();
       for (const auto &[right_edge, cell] : cut_cells)
       {
         if (rightmost_only && right_edge + margin < rightmost)
           break;
         const std::size_t first = samples.size();
-        sample_cut_cell(cell, samples);
+        sample_cut_cell(cell, lattice, samples);
         for (std::size_t k = first; k < samples.size(); ++k)
           rightmost = std::max(rightmost, samples[k].point[0]);
       }

@@ -328,10 +328,18 @@ namespace slump
         double                 radius;
       };
 
+      /// Starting points of the contour samples per cell direction.
+      unsigned int samples_per_direction() const;
+
+      /// The starting points in the unit cell (cell-centred lattice).
+      std::vector<dealii::Point<dim>> sample_lattice() const;
+
       /// Appends the samples of the zero contour in a cut cell: the
-      /// Newton projections onto phi_h = 0 of a lattice of starting points.
+      /// Newton projections onto phi_h = 0 of the starting points @p lattice
+      /// (sample_lattice()).
       void sample_cut_cell(
         const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+        const std::vector<dealii::Point<dim>>                        &lattice,
         std::vector<InterfaceSample> &samples) const;
 
       /// Samples of the zero contour on the locally owned cut cells; with
